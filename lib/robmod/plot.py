@@ -1,0 +1,138 @@
+"""Figures for the course (matplotlib): planar and spatial arms with their frames, workspaces, rotated frames.
+
+Every function draws into ``ax`` (made when not given) and returns it, so figures compose; none calls
+``plt.show()``, and none needs a special front end::
+
+    >>> from robmod import robots, plot
+    >>> ax = plot.arm(robots.load("three_link_planar"), [0.3, 0.6, -0.4])
+"""
+
+import matplotlib.pyplot as plt
+import numpy as np
+
+from . import transforms
+
+AXIS_COLORS = ("tab:red", "tab:green", "tab:blue")  # x, y, z
+LINK_COLOR = "0.25"
+FIGSIZE = (5.0, 5.0)
+
+
+def axes(dim=2, ax=None, figsize=FIGSIZE):
+    """``ax`` if given, else a new 2-D (equal aspect) or 3-D axes in a figure of ``figsize``."""
+    if ax is not None:
+        return ax
+    fig = plt.figure(figsize=figsize)
+    if dim == 3:
+        return fig.add_subplot(projection="3d")
+    ax = fig.add_subplot()
+    ax.set_aspect("equal")
+    ax.grid(True, alpha=0.3)
+    return ax
+
+
+def _is_3d(ax):
+    return getattr(ax, "name", "") == "3d"
+
+
+def frame(T, ax=None, scale=0.1, label=None, dim=None, alpha=1.0):
+    """Draw a coordinate frame T (4×4, or 3×3 at the origin): x red, y green, z blue (z left out in 2-D)."""
+    T = np.asarray(T, dtype=float)
+    if T.shape == (3, 3):
+        T = transforms.homogeneous(T)
+    T = transforms.check(T, "T")
+    ax = axes(dim or 3, ax)
+    o = T[:3, 3]
+    for k in range(3 if _is_3d(ax) else 2):
+        tip = o + scale * T[:3, k]
+        if _is_3d(ax):
+            ax.plot(*np.stack([o, tip]).T, color=AXIS_COLORS[k], lw=2, alpha=alpha)
+        else:
+            ax.annotate("", xy=tip[:2], xytext=o[:2], arrowprops=dict(arrowstyle="->", color=AXIS_COLORS[k],
+                                                                       lw=1.5, alpha=alpha))
+    if label:
+        pos = o + 0.6 * scale * (T[:3, 0] + T[:3, 1])
+        if _is_3d(ax):
+            ax.text(*pos, label, fontsize=9)
+        else:
+            ax.text(*pos[:2], label, fontsize=9)
+    return ax
+
+
+def _reach(arm):
+    """A length that scales the drawing: the sum of the arm's link lengths and offsets (at least 0.2 m)."""
+    lengths = [abs(link.a) + abs(link.d) for link in arm.links] + [np.linalg.norm(arm.tool[:3, 3])]
+    prismatic = [link.qlim[1] for link in arm.links if not link.revolute and link.qlim is not None]
+    return max(sum(lengths) + sum(abs(p) for p in prismatic), 0.2)
+
+
+def _set_cube(ax, center, half):
+    for setter, c in zip((ax.set_xlim, ax.set_ylim, ax.set_zlim), center, strict=True):
+        setter(c - half, c + half)
+    ax.set_box_aspect((1, 1, 1))
+    ax.set_xlabel("x [m]")
+    ax.set_ylabel("y [m]")
+    ax.set_zlabel("z [m]")
+
+
+def arm(robot, q, ax=None, frames=True, color=LINK_COLOR, label=None, alpha=1.0, limits=True):
+    """Draw ``robot`` at configuration ``q``: links, joints, base and end-effector, with frames 0 … n, e.
+
+    A planar arm is drawn in the x–y plane, any other in 3-D. ``limits`` fixes the view to the arm's reach,
+    so a sequence of drawings (or a slider) does not rescale.
+    """
+    q = robot.check_q(q)
+    if q.ndim != 1:
+        raise ValueError(f"plot.arm draws one configuration; got q of shape {q.shape}")
+    dim = 2 if robot.planar else 3
+    ax = axes(dim, ax)
+    pts = robot.points(q)
+    T = robot.fkine_all(q)
+    reach = _reach(robot)
+    if _is_3d(ax):
+        ax.plot(*pts.T, "-o", color=color, lw=4, ms=6, mfc="white", alpha=alpha, label=label)
+        ax.scatter(*pts[-1], color="tab:orange", s=30, zorder=5)
+        if limits:
+            _set_cube(ax, robot.base[:3, 3] + [0, 0, 0.25 * reach], 0.75 * reach)
+    else:
+        ax.plot(pts[:, 0], pts[:, 1], "-o", color=color, lw=4, ms=7, mfc="white", alpha=alpha, label=label)
+        ax.plot(*pts[0, :2], marker="s", color="k", ms=10)
+        ax.plot(*pts[-1, :2], marker="o", color="tab:orange", ms=6)
+        if limits:
+            ax.set_xlim(-1.1 * reach, 1.1 * reach)
+            ax.set_ylim(-1.1 * reach, 1.1 * reach)
+        ax.set_xlabel("x [m]")
+        ax.set_ylabel("y [m]")
+    if frames:
+        scale = 0.15 * reach
+        for i in range(robot.n + 1):
+            frame(T[i], ax, scale=scale, label=str(i + robot.first_joint - 1) if i else "0", alpha=0.8 * alpha)
+        if not np.allclose(robot.tool, np.eye(4)):
+            frame(T[-1] @ robot.tool, ax, scale=scale, label="e", alpha=0.8 * alpha)
+    return ax
+
+
+def workspace(robot, samples=20000, seed=0, ax=None, color="tab:blue"):
+    """Scatter of end-effector positions over ``samples`` random configurations within the joint limits."""
+    q = robot.random_q(samples, seed)
+    p = robot.fkine(q)[:, :3, 3]
+    dim = 2 if robot.planar else 3
+    ax = axes(dim, ax)
+    if _is_3d(ax):
+        ax.scatter(*p.T, s=1, alpha=0.2, color=color)
+        reach = _reach(robot)
+        _set_cube(ax, robot.base[:3, 3], reach)
+    else:
+        ax.scatter(p[:, 0], p[:, 1], s=1, alpha=0.2, color=color)
+        ax.set_xlabel("x [m]")
+        ax.set_ylabel("y [m]")
+    return ax
+
+
+def rotation(R, ax=None, label="R", reference=True):
+    """Draw the frame rotated by R (solid, labelled) over the reference frame (faint), both at the origin."""
+    ax = axes(3, ax)
+    if reference:
+        frame(np.eye(3), ax, scale=1.0, alpha=0.25)
+    frame(R, ax, scale=1.0, label=label)
+    _set_cube(ax, np.zeros(3), 1.1)
+    return ax

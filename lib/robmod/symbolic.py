@@ -1,0 +1,175 @@
+"""The DH tables in sympy (book 2.8–2.9): A_i^{i-1}(q_i), T_n^0(q) simplified, shown as the slides show them.
+
+The same robot file feeds the numeric arm and this one: parameter names become symbols (``a2`` → a₂),
+revolute joints get ϑ_i and prismatic joints d_i, so a notebook *derives* the slide's matrix::
+
+    >>> from robmod import robots, symbolic
+    >>> T = symbolic.fkine(robots.load("three_link_planar"))
+    >>> symbolic.compact(T[0, 3])
+    a_1*c_1 + a_2*c_12 + a_3*c_123
+"""
+
+import re
+
+import numpy as np
+import sympy as sp
+from sympy.simplify.fu import TR10i
+
+from .robots import evaluate
+
+_NAME = re.compile(r"^([A-Za-z]+)(\d+)$")
+
+
+def _symbol_name(name):
+    """'a2' → 'a_2', so sympy prints the slides' a_2; other names unchanged."""
+    m = _NAME.match(name)
+    return f"{m.group(1)}_{m.group(2)}" if m else name
+
+
+def parameter_symbols(arm):
+    """Symbols of the robot file's parameters, keyed by the file's names: ``{'a2': a_2, ...}``."""
+    params = arm.spec["parameters"] if arm.spec else {}
+    return {name: sp.Symbol(_symbol_name(name), real=True) for name in params}
+
+
+def joint_symbols(arm):
+    """The joint variables ϑ_i (revolute) and d_i (prismatic), numbered as on the slides."""
+    syms = []
+    for i, link in enumerate(arm.links):
+        k = i + arm.first_joint
+        syms.append(sp.Symbol(f"theta_{k}" if link.revolute else f"d_{k}", real=True))
+    taken = {s.name for s in parameter_symbols(arm).values()}
+    clash = [s.name for s in syms if s.name in taken]
+    if clash:
+        raise ValueError(f"{arm.label}: joint variable(s) {clash} have the names of parameters")
+    return syms
+
+
+def _entries(arm):
+    """Symbolic a, α, d, ϑ of every link, from the robot file when there is one, else from the numbers."""
+    if arm.spec is None:
+        return [{f: sp.nsimplify(getattr(link, f), [sp.pi]) for f in ("a", "alpha", "d", "theta")}
+                for link in arm.links]
+    names = {"pi": sp.pi, **parameter_symbols(arm)}
+    return [{f: sp.sympify(evaluate(row.get(f, 0), names), rational=True) for f in ("a", "alpha", "d", "theta")}
+            for row in arm.spec["links"]]
+
+
+def _transform(table_or_matrix, arm):
+    """A base/tool transform as a sympy Matrix (from the file's expressions where it has them)."""
+    if arm.spec is None or table_or_matrix not in arm.spec:
+        matrix = getattr(arm, table_or_matrix)
+        return sp.Matrix(np.vectorize(lambda x: sp.nsimplify(x, [sp.pi]))(matrix).tolist())
+    names = {"pi": sp.pi, **parameter_symbols(arm)}
+    table = arm.spec[table_or_matrix]
+    R = [[sp.sympify(evaluate(x, names), rational=True) for x in row] for row in table.get("R", np.eye(3).tolist())]
+    p = [sp.sympify(evaluate(x, names), rational=True) for x in table.get("p", [0, 0, 0])]
+    return sp.Matrix([R[0] + [p[0]], R[1] + [p[1]], R[2] + [p[2]], [0, 0, 0, 1]])
+
+
+def dh_matrix(a, alpha, d, theta):
+    """A_i^{i-1} = Rot_z(ϑ) Trans_z(d) Trans_x(a) Rot_x(α), eq. (2.52), for sympy (or numeric) entries."""
+    ct, st, ca, sa = sp.cos(theta), sp.sin(theta), sp.cos(alpha), sp.sin(alpha)
+    return sp.Matrix([[ct, -st * ca, st * sa, a * ct],
+                      [st, ct * ca, -ct * sa, a * st],
+                      [0, sa, ca, d],
+                      [0, 0, 0, 1]])
+
+
+def dh_matrices(arm):
+    """[A_1^0(q_1), …, A_n^{n-1}(q_n)] with the parameters as symbols, eq. (2.52)."""
+    out = []
+    for q, link, e in zip(joint_symbols(arm), arm.links, _entries(arm), strict=True):
+        theta = e["theta"] + q if link.revolute else e["theta"]
+        d = e["d"] if link.revolute else e["d"] + q
+        out.append(dh_matrix(e["a"], e["alpha"], d, theta))
+    return out
+
+
+def simplify(M):
+    """Entry-wise trigonometric simplification (sums of joint angles collected: c_1 c_2 − s_1 s_2 → c_12)."""
+    return M.applyfunc(lambda x: sp.factor_terms(TR10i(sp.expand(x))))
+
+
+def frames(arm, base=True):
+    """[T_0, T_1^0, …, T_n^0]: every frame in the base frame (with T_0^b when ``base``), simplified step by step."""
+    T = _transform("base", arm) if base else sp.eye(4)
+    out = [T]
+    for A in dh_matrices(arm):
+        T = simplify(T * A)
+        out.append(T)
+    return out
+
+
+def fkine(arm, base=True, tool=True):
+    """T_e^b(q) = T_0^b A_1^0 … A_n^{n-1} T_e^n, eq. (2.50), simplified; ``base``/``tool`` may be left out."""
+    T = frames(arm, base)[-1]
+    return simplify(T * _transform("tool", arm)) if tool else T
+
+
+def _short(angle, joints):
+    """'12' for ϑ1 + ϑ2 (the slides' c_12, s_12), None for any other argument."""
+    terms = sp.Add.make_args(sp.expand(angle))
+    idx = [joints.get(t) for t in terms]
+    if None in idx or len(set(idx)) != len(idx):
+        return None
+    return "".join(sorted(idx, key=int)) if all(len(i) == 1 for i in idx) else ",".join(sorted(idx, key=int))
+
+
+def compact(expr, arm=None):
+    """The slides' shorthand: cos(ϑ1 + ϑ2) → c_12, sin(ϑ3) → s_3 (for every ϑ_i symbol in ``expr``)."""
+    expr = sp.sympify(expr)
+    joints = {s: s.name.split("_", 1)[1] for s in expr.free_symbols if s.name.startswith("theta_")}
+
+    def swap(f, letter):
+        def rule(arg):
+            key = _short(arg, joints)
+            return sp.Symbol(f"{letter}_{key}", real=True) if key else f(arg)
+        return rule
+
+    return expr.replace(sp.cos, swap(sp.cos, "c")).replace(sp.sin, swap(sp.sin, "s"))
+
+
+_SHORT = re.compile(r"^([cs])_(\d+|\d+(?:,\d+)+)$")
+
+
+def from_compact(expr):
+    """Inverse of :func:`compact`: c_12 → cos(ϑ1 + ϑ2), s_3 → sin(ϑ3), so a slide's matrix can be typed as printed."""
+    expr = sp.sympify(expr)
+    subs = {}
+    for s in expr.free_symbols:
+        m = _SHORT.match(s.name)
+        if m:
+            idx = m.group(2).split(",") if "," in m.group(2) else list(m.group(2))
+            angle = sp.Add(*[sp.Symbol(f"theta_{i}", real=True) for i in idx])
+            subs[s] = (sp.cos if m.group(1) == "c" else sp.sin)(angle)
+    return expr.xreplace(subs)
+
+
+def equal(A, B):
+    """True when A and B agree identically (shorthand c_12, s_3 allowed in either), e.g. a derived T and a slide's."""
+    diff = sp.Matrix(from_compact(sp.Matrix(A) - sp.Matrix(B)))
+    for x in diff:
+        x = sp.expand(sp.expand_trig(x))
+        if x != 0 and sp.simplify(x) != 0:
+            return False
+    return True
+
+
+def latex(expr):
+    """LaTeX of ``expr`` in the slides' shorthand (c_12, s_3, ϑ_i), ready for ``display(Math(...))``."""
+    return sp.latex(compact(expr))
+
+
+def numeric(expr, arm, q):
+    """Value of a symbolic expression at configuration ``q`` with the arm's parameter values (for checks)."""
+    q = arm.check_q(q)
+    params = parameter_symbols(arm)
+    values = {params[k]: v for k, v in (arm.spec["parameters"] if arm.spec else {}).items()}
+    values.update(dict(zip(joint_symbols(arm), q.tolist(), strict=True)))
+    f = sp.lambdify([], sp.sympify(expr).subs(values), modules="numpy")
+    return np.asarray(f(), dtype=float)
+
+
+__all__ = ["compact", "dh_matrices", "dh_matrix", "equal", "fkine", "frames", "from_compact", "joint_symbols",
+           "latex", "numeric", "parameter_symbols", "simplify"]

@@ -1,0 +1,96 @@
+"""Lecture tools (ipywidgets): joint sliders on any arm, and a live frame with all its representations.
+
+Each tool returns an ipywidgets box; display it as the last expression of a cell. The figure is redrawn
+into an ``Output`` widget and the numbers into an ``HTML`` widget, so the tool works in JupyterLab, in
+a static rendering (the stored widget state) and in tests (``tool.children``, ``html.value``)::
+
+    from robmod import robots, widgets
+    widgets.arm_sliders(robots.load("anthropomorphic"))
+"""
+
+import html
+import warnings
+
+import ipywidgets as w
+import matplotlib.pyplot as plt
+import numpy as np
+
+from . import orientation as ori
+from . import plot
+from .errors import RepresentationSingularityWarning
+
+
+def _matrix_html(M, title):
+    """A small HTML table of a matrix, 4 decimals, for the numeric panel of a widget."""
+    M = np.atleast_2d(np.round(np.asarray(M, dtype=float), 4) + 0.0)
+    rows = "".join("<tr>" + "".join(f"<td style='padding:0 6px;text-align:right'>{x:.4f}</td>" for x in r) + "</tr>"
+                   for r in M)
+    return f"<b>{html.escape(title)}</b><table style='font-family:monospace'>{rows}</table>"
+
+
+def _slider(description, value, lo, hi, step):
+    return w.FloatSlider(value=float(value), min=float(lo), max=float(hi), step=step, description=description,
+                         continuous_update=False, readout_format=".3f", layout=w.Layout(width="320px"))
+
+
+def joint_ranges(arm):
+    """Slider range of every joint: its qlim, else [−π, π] (revolute) or [0, 1] m (prismatic)."""
+    lim = arm.qlim
+    for i, link in enumerate(arm.links):
+        if np.isnan(lim[i, 0]):
+            lim[i] = (-np.pi, np.pi) if link.revolute else (0.0, 1.0)
+    return lim
+
+
+def arm_sliders(arm, q0=None, frames=True):
+    """One slider per joint of ``arm``; the arm is redrawn and T_e^b(q) printed at every move."""
+    lim = joint_ranges(arm)
+    q0 = np.clip(np.zeros(arm.n) if q0 is None else arm.check_q(q0), lim[:, 0], lim[:, 1])
+    sliders = [_slider(name, q0[i], *lim[i], 0.01) for i, name in enumerate(arm.joint_names)]
+    out, numbers = w.Output(), w.HTML()
+
+    def update(*_):
+        q = np.array([s.value for s in sliders])
+        numbers.value = _matrix_html(arm.fkine(q), "T_e(q)")
+        with out:
+            out.clear_output(wait=True)
+            ax = plot.arm(arm, q, frames=frames)
+            ax.set_title(arm.title)
+            plt.show()
+
+    for s in sliders:
+        s.observe(update, names="value")
+    update()
+    return w.VBox([w.HBox([w.VBox(sliders), numbers]), out])
+
+
+_REPRESENTATIONS = {"ZYZ Euler": ori.euler_zyz_to_rot, "RPY": ori.rpy_to_rot}
+
+
+def rotation_explorer(angles=(0.5, 0.6, -0.3), representation="ZYZ Euler"):
+    """Three angle sliders (ZYZ or RPY) driving a rotated frame, with R, ZYZ, RPY, angle/axis and quaternion."""
+    pick = w.Dropdown(options=list(_REPRESENTATIONS), value=representation, description="angles")
+    sliders = [_slider(name, a, -np.pi, np.pi, 0.01) for name, a in zip(("φ", "ϑ", "ψ"), angles, strict=True)]
+    out, numbers = w.Output(), w.HTML()
+
+    def update(*_):
+        R = _REPRESENTATIONS[pick.value]([s.value for s in sliders])
+        with warnings.catch_warnings():
+            warnings.simplefilter("ignore", RepresentationSingularityWarning)
+            zyz, rpy = ori.rot_to_euler_zyz(R), ori.rot_to_rpy(R)
+            theta, r = ori.rot_to_angle_axis(R)
+        parts = [_matrix_html(R, "R"), _matrix_html(zyz, "ZYZ [φ, ϑ, ψ]"), _matrix_html(rpy, "RPY [φ, ϑ, ψ]"),
+                 _matrix_html(np.r_[theta, r], "angle/axis [ϑ, r]"), _matrix_html(ori.rot_to_quat(R), "quaternion [η, ε]")]
+        numbers.value = "".join(parts)
+        with out:
+            out.clear_output(wait=True)
+            plot.rotation(R)
+            plt.show()
+
+    for s in [pick, *sliders]:
+        s.observe(update, names="value")
+    update()
+    return w.VBox([w.HBox([w.VBox([pick, *sliders]), numbers]), out])
+
+
+__all__ = ["arm_sliders", "joint_ranges", "rotation_explorer"]
