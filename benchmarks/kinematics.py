@@ -37,7 +37,8 @@ def main():
     print(f"import numpy alone                 {import_time('import numpy') * 1e3:8.1f} ms")
     print(f"import robmod + load puma560       {import_time(LOAD) * 1e3:8.1f} ms  (numpy included)")
     print(f"fkine puma560, 1 configuration     {single * 1e6:8.1f} µs")
-    print(f"fkine puma560, 10,000 batched      {batched * 1e3:8.1f} ms  ({batched / len(q) * 1e6:.2f} µs per configuration)")
+    each = batched / len(q) * 1e6
+    print(f"fkine puma560, 10,000 batched      {batched * 1e3:8.1f} ms  ({each:.2f} µs per configuration)")
     print(f"speed-up of batching               {single / (batched / len(q)):8.1f} ×")
     assert np.allclose(arm.fkine(q)[123], arm.fkine(q[123]))  # the batched result is the looped one
 

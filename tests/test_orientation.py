@@ -280,3 +280,10 @@ def test_bad_vectors_are_refused():
         ori.rot_to_euler_zyz(EYE, branch="up")
     with pytest.raises(ValueError, match="frame must be one of 'current', 'fixed'"):
         ori.compose(EYE, EYE, frame="world")
+
+
+def test_random_rotations_are_rotations_and_seeded():
+    R = ori.random_rotations(200, seed=3)
+    assert R.shape == (200, 3, 3) and ori.is_rotation(R).all()
+    assert np.allclose(R, ori.random_rotations(200, seed=3)) and not np.allclose(R, ori.random_rotations(200, seed=4))
+    assert abs(np.mean(R[:, 2, 2])) < 0.15  # uniform over SO(3): E[r33] = 0

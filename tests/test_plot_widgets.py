@@ -37,6 +37,7 @@ def test_workspace_and_rotation_and_frames():
     assert ax.collections[0].get_offsets().shape == (500, 2)
     ax = plot.rotation(ori.rotx(0.5))
     assert ax.name == "3d" and len(ax.get_lines()) == 6
+    assert [t.get_text() for t in ax.texts][-3:] == ["x'", "y'", "z'"]
     with pytest.raises(ValueError, match="one configuration"):
         plot.arm(robots.load("two_link_planar"), np.zeros((3, 2)))
 
@@ -66,3 +67,8 @@ def test_rotation_explorer_shows_every_representation():
     controls[0].value = "RPY"
     controls[2].value = np.pi / 2  # RPY singularity: still shows an answer, no warning escapes
     assert "1.5708" in numbers.value
+
+
+def test_frame_labels_follow_the_joint_numbering():
+    ax = plot.arm(robots.load("spherical_wrist"), [0.1, 0.2, 0.3])
+    assert [t.get_text() for t in ax.texts] == ["3", "4", "5", "6"]

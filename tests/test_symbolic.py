@@ -66,6 +66,17 @@ def test_equal_needs_the_pythagorean_identity():
 
 def test_joint_variable_named_like_a_parameter_is_an_error(tmp_path):
     path = tmp_path / "clash.toml"
-    path.write_text('title = "x"\nsource = "y"\n[parameters]\nd1 = 0.1\n[[links]]\njoint = "P"\na = 0\nalpha = 0\nd = "d1"\n')
+    path.write_text('title = "x"\nsource = "y"\n[parameters]\nd1 = 0.1\n'
+                    '[[links]]\njoint = "P"\na = 0\nalpha = 0\nd = "d1"\n')
     with pytest.raises(ValueError, match=r"joint variable\(s\) \['d_1'\] have the names of parameters"):
         symbolic.fkine(robots.load(str(path)))
+
+
+def test_latex_prints_vartheta_and_base_tool_are_public():
+    arm = robots.load("two_link_planar")
+    T = symbolic.fkine(arm, tool=False)
+    t1 = symbolic.joint_symbols(arm)[0]
+    assert symbolic.latex(sp.Matrix([[t1]])) == r"\left[\begin{matrix}\vartheta_{1}\end{matrix}\right]"
+    assert symbolic.equal(T * symbolic.tool(arm), symbolic.fkine(arm))
+    assert symbolic.base(arm) == sp.eye(4)
+    assert symbolic.tool(arm)[:3, :3] == sp.Matrix([[0, 0, 1], [0, -1, 0], [1, 0, 0]])

@@ -52,6 +52,12 @@ def rotz(angle):
     return _elementary(angle, 2)
 
 
+def random_rotations(size, seed=0):
+    """``size`` rotations uniform over SO(3) (normalised Gaussian quaternions): ``(size, 3, 3)``, seeded."""
+    Q = np.random.default_rng(seed).normal(size=tuple(np.atleast_1d(size)) + (4,))
+    return quat_to_rot(Q / np.linalg.norm(Q, axis=-1, keepdims=True))
+
+
 def skew(w):
     """Skew-symmetric S(ω) with S(ω) p = ω × p, eq. (3.9); ``(..., 3)`` → ``(..., 3, 3)``."""
     w = vectors(w, 3, "w")

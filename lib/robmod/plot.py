@@ -59,19 +59,20 @@ def frame(T, ax=None, scale=0.1, label=None, dim=None, alpha=1.0):
 
 
 def _reach(arm):
-    """A length that scales the drawing: the sum of the arm's link lengths and offsets (at least 0.2 m)."""
-    lengths = [abs(link.a) + abs(link.d) for link in arm.links] + [np.linalg.norm(arm.tool[:3, 3])]
+    """A length that scales the drawing: the sum of the arm's link lengths (and offsets, in 3-D), at least 0.2 m."""
+    lengths = [abs(link.a) + (0.0 if arm.planar else abs(link.d)) for link in arm.links]
+    lengths.append(np.linalg.norm(arm.tool[:3, 3]))
     prismatic = [link.qlim[1] for link in arm.links if not link.revolute and link.qlim is not None]
     return max(sum(lengths) + sum(abs(p) for p in prismatic), 0.2)
 
 
-def _set_cube(ax, center, half):
+def _set_cube(ax, center, half, unit=" [m]"):
     for setter, c in zip((ax.set_xlim, ax.set_ylim, ax.set_zlim), center, strict=True):
         setter(c - half, c + half)
     ax.set_box_aspect((1, 1, 1))
-    ax.set_xlabel("x [m]")
-    ax.set_ylabel("y [m]")
-    ax.set_zlabel("z [m]")
+    ax.set_xlabel("x" + unit)
+    ax.set_ylabel("y" + unit)
+    ax.set_zlabel("z" + unit)
 
 
 def arm(robot, q, ax=None, frames=True, color=LINK_COLOR, label=None, alpha=1.0, limits=True):
@@ -105,7 +106,7 @@ def arm(robot, q, ax=None, frames=True, color=LINK_COLOR, label=None, alpha=1.0,
     if frames:
         scale = 0.15 * reach
         for i in range(robot.n + 1):
-            frame(T[i], ax, scale=scale, label=str(i + robot.first_joint - 1) if i else "0", alpha=0.8 * alpha)
+            frame(T[i], ax, scale=scale, label=str(i + robot.first_joint - 1), alpha=0.8 * alpha)
         if not np.allclose(robot.tool, np.eye(4)):
             frame(T[-1] @ robot.tool, ax, scale=scale, label="e", alpha=0.8 * alpha)
     return ax
@@ -128,11 +129,14 @@ def workspace(robot, samples=20000, seed=0, ax=None, color="tab:blue"):
     return ax
 
 
-def rotation(R, ax=None, label="R", reference=True):
-    """Draw the frame rotated by R (solid, labelled) over the reference frame (faint), both at the origin."""
+def rotation(R, ax=None, label="R", reference=True, axis_names=("x'", "y'", "z'")):
+    """Draw the frame rotated by R (solid, its axes named) over the reference frame (faint), both at the origin."""
     ax = axes(3, ax)
     if reference:
         frame(np.eye(3), ax, scale=1.0, alpha=0.25)
     frame(R, ax, scale=1.0, label=label)
-    _set_cube(ax, np.zeros(3), 1.1)
+    R = np.asarray(R, dtype=float)[:3, :3]
+    for j, name in enumerate(axis_names or ()):
+        ax.text(*(1.1 * R[:, j]), name, fontsize=10)
+    _set_cube(ax, np.zeros(3), 1.1, unit="")
     return ax

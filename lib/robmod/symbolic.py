@@ -56,7 +56,7 @@ def _entries(arm):
 
 
 def _transform(table_or_matrix, arm):
-    """A base/tool transform as a sympy Matrix (from the file's expressions where it has them)."""
+    """The ``base`` or ``tool`` transform as a sympy Matrix (from the file's expressions where it has them)."""
     if arm.spec is None or table_or_matrix not in arm.spec:
         matrix = getattr(arm, table_or_matrix)
         return sp.Matrix(np.vectorize(lambda x: sp.nsimplify(x, [sp.pi]))(matrix).tolist())
@@ -65,6 +65,16 @@ def _transform(table_or_matrix, arm):
     R = [[sp.sympify(evaluate(x, names), rational=True) for x in row] for row in table.get("R", np.eye(3).tolist())]
     p = [sp.sympify(evaluate(x, names), rational=True) for x in table.get("p", [0, 0, 0])]
     return sp.Matrix([R[0] + [p[0]], R[1] + [p[1]], R[2] + [p[2]], [0, 0, 0, 1]])
+
+
+def base(arm):
+    """T_0^b, the base transform of the robot file, as a sympy Matrix (identity when the file has none)."""
+    return _transform("base", arm)
+
+
+def tool(arm):
+    """T_e^n, the tool transform of the robot file, as a sympy Matrix (identity when the file has none)."""
+    return _transform("tool", arm)
 
 
 def dh_matrix(a, alpha, d, theta):
@@ -158,7 +168,9 @@ def equal(A, B):
 
 def latex(expr):
     """LaTeX of ``expr`` in the slides' shorthand (c_12, s_3, ϑ_i), ready for ``display(Math(...))``."""
-    return sp.latex(compact(expr))
+    expr = compact(expr)
+    names = {s: r"\vartheta_{%s}" % s.name.split("_", 1)[1] for s in expr.free_symbols if s.name.startswith("theta_")}
+    return sp.latex(expr, symbol_names=names)
 
 
 def numeric(expr, arm, q):
@@ -171,5 +183,5 @@ def numeric(expr, arm, q):
     return np.asarray(f(), dtype=float)
 
 
-__all__ = ["compact", "dh_matrices", "dh_matrix", "equal", "fkine", "frames", "from_compact", "joint_symbols",
-           "latex", "numeric", "parameter_symbols", "simplify"]
+__all__ = ["base", "compact", "dh_matrices", "dh_matrix", "equal", "fkine", "frames", "from_compact", "joint_symbols",
+           "latex", "numeric", "parameter_symbols", "simplify", "tool"]

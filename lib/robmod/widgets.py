@@ -79,9 +79,10 @@ def rotation_explorer(angles=(0.5, 0.6, -0.3), representation="ZYZ Euler"):
             warnings.simplefilter("ignore", RepresentationSingularityWarning)
             zyz, rpy = ori.rot_to_euler_zyz(R), ori.rot_to_rpy(R)
             theta, r = ori.rot_to_angle_axis(R)
-        parts = [_matrix_html(R, "R"), _matrix_html(zyz, "ZYZ [φ, ϑ, ψ]"), _matrix_html(rpy, "RPY [φ, ϑ, ψ]"),
-                 _matrix_html(np.r_[theta, r], "angle/axis [ϑ, r]"), _matrix_html(ori.rot_to_quat(R), "quaternion [η, ε]")]
-        numbers.value = "".join(parts)
+        numbers.value = "".join([
+            _matrix_html(R, "R"), _matrix_html(zyz, "ZYZ [φ, ϑ, ψ]"), _matrix_html(rpy, "RPY [φ, ϑ, ψ]"),
+            _matrix_html(np.r_[theta, r], "angle/axis [ϑ, r]"), _matrix_html(ori.rot_to_quat(R), "quaternion [η, ε]"),
+        ])
         with out:
             out.clear_output(wait=True)
             plot.rotation(R)
