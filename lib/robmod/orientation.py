@@ -96,7 +96,8 @@ def product(mats, frame="current"):
 def compose(*Rs, frame="current"):
     """Composition of rotations (Sec. 2.4): R₁R₂… about the current frame, …R₂R₁ about the fixed frame.
 
-    >>> compose(rotz(0.3), rotx(0.2), frame="fixed").round(3) == (rotx(0.2) @ rotz(0.3)).round(3)
+    >>> bool(np.allclose(compose(rotz(0.3), rotx(0.2), frame="fixed"), rotx(0.2) @ rotz(0.3)))
+    True
     """
     if not Rs:
         raise ValueError("compose needs at least one rotation; got none")
