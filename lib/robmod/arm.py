@@ -16,6 +16,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from . import transforms
+from ._checks import rotations
 
 JOINT_TYPES = ("R", "P")
 
@@ -144,6 +145,33 @@ class SerialArm:
     def fkine(self, q):
         """End-effector pose T_e^b(q) = T_0^b T_n^0(q) T_e^n, eq. (2.50): ``(..., n)`` → ``(..., 4, 4)``."""
         return self.fkine_all(q)[..., -1, :, :] @ self.tool
+
+    def jacobian(self, q, frame="base"):
+        """Geometric Jacobian J(q), eq. (3.30): ``(..., n)`` → ``(..., 6, n)``, rows [ṗ_e; ω_e].
+
+        Column i is [z_{i-1} × (p_e − p_{i-1}); z_{i-1}] for a revolute joint and [z_{i-1}; 0] for a prismatic
+        one. ``frame="base"`` expresses it in the base frame; ``frame="end_effector"`` in the end-effector
+        frame; a rotation matrix R_u (frame u in the base frame) gives J^u = diag(R_uᵀ, R_uᵀ) J, eq. (3.33).
+        """
+        q = self.check_q(q)
+        frames = self.fkine_all(q)
+        z, p = frames[..., :-1, :3, 2], frames[..., :-1, :3, 3]
+        T = frames[..., -1, :, :] @ self.tool
+        p_e = T[..., None, :3, 3]
+        revolute = self._revolute[:, None]
+        linear = np.where(revolute, np.cross(z, p_e - p), z)
+        angular = np.where(revolute, z, 0.0)
+        J = np.concatenate([np.swapaxes(linear, -1, -2), np.swapaxes(angular, -1, -2)], axis=-2)
+        if isinstance(frame, str):
+            if frame == "base":
+                return J
+            if frame != "end_effector":
+                raise ValueError(f"frame must be one of 'base', 'end_effector' or a 3×3 rotation; got {frame!r}")
+            R_u = T[..., :3, :3]
+        else:
+            R_u = rotations(frame, "frame")
+        Rt = np.swapaxes(R_u, -1, -2)
+        return np.concatenate([Rt @ J[..., :3, :], Rt @ J[..., 3:, :]], axis=-2)
 
     def points(self, q):
         """Origins of frames 0 … n and the end-effector, for drawing the arm: ``(..., n+2, 3)``."""

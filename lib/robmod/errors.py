@@ -7,3 +7,13 @@ class RepresentationSingularityWarning(UserWarning):
 
     Turn it into an error with ``warnings.simplefilter("error", RepresentationSingularityWarning)``.
     """
+
+
+class KinematicSingularityWarning(UserWarning):
+    """A configuration at (or within tolerance of) a kinematic singularity: the answer returned is valid
+    but not unique (an IK solution at the shoulder singularity) or ill-conditioned (huge joint velocities)."""
+
+
+class SingularityError(ValueError):
+    """No valid answer exists at this configuration: J⁻¹ or J† at a kinematic singularity, or the analytical
+    Jacobian where T(φ) is singular. The message names the configuration; DLS is the way through."""

@@ -23,8 +23,10 @@ from .arm import JOINT_TYPES, Link, SerialArm
 
 DATA_DIR = Path(__file__).resolve().parents[2] / "data" / "robots"
 
-_TOP_KEYS = {"title", "source", "notes", "first_joint", "parameters", "links", "base", "tool", "dynamics"}
+_TOP_KEYS = {"title", "source", "notes", "first_joint", "parameters", "links", "base", "tool", "task", "singularities",
+             "dynamics"}
 _LINK_KEYS = {"joint", "a", "alpha", "d", "theta", "qlim"}
+_FUNCTIONS = ("sin", "cos", "sqrt")
 _OPS = {ast.Add: operator.add, ast.Sub: operator.sub, ast.Mult: operator.mul, ast.Div: operator.truediv,
         ast.Pow: operator.pow, ast.USub: operator.neg, ast.UAdd: operator.pos}
 
@@ -33,7 +35,8 @@ def evaluate(expr, names):
     """Value of a table entry: a number, or an arithmetic expression (+ − * / **) over ``names``.
 
     ``names`` maps parameter names (and ``pi``) to numbers or to sympy symbols, so the same table gives the
-    numeric arm and the symbolic one. Anything else (calls, attributes) is refused with a ValueError.
+    numeric arm and the symbolic one; where ``names`` also holds ``sin``, ``cos`` or ``sqrt``, those may be
+    called. Anything else (other calls, attributes) is refused with a ValueError.
     """
     if isinstance(expr, bool) or not isinstance(expr, (int, float, str)):
         raise ValueError(f"expected a number or an expression string; got {expr!r}")
@@ -54,6 +57,9 @@ def evaluate(expr, names):
             return _OPS[type(node.op)](walk(node.left), walk(node.right))
         if isinstance(node, ast.UnaryOp) and type(node.op) in _OPS:
             return _OPS[type(node.op)](walk(node.operand))
+        if (isinstance(node, ast.Call) and isinstance(node.func, ast.Name) and node.func.id in _FUNCTIONS
+                and node.func.id in names and len(node.args) == 1 and not node.keywords):
+            return names[node.func.id](walk(node.args[0]))
         raise ValueError(f"{expr!r} is not a plain arithmetic expression of numbers and parameter names")
 
     try:
@@ -162,6 +168,20 @@ def _transform(table, names, where):
     return A
 
 
+def _check_singularities(spec, names, n):
+    """The ``task`` name and the ``[singularities]`` expressions (functions of q1 … qn) must evaluate."""
+    if "task" in spec and not isinstance(spec["task"], str):
+        raise ValueError(f"{spec['file']}: field 'task' must be the name of a task space; got {spec['task']!r}")
+    table = spec.get("singularities", {})
+    if not isinstance(table, dict):
+        raise ValueError(f"{spec['file']}: 'singularities' must be a table of kind = \"expression\"")
+    first = spec.get("first_joint", 1)
+    trial = {**names, "sin": math.sin, "cos": math.cos, "sqrt": math.sqrt,
+             **{f"q{i + first}": 0.1 * (i + 1) for i in range(n)}}
+    for kind, expr in table.items():
+        _number(expr, trial, f"{spec['file']}: singularities.{kind}")
+
+
 def load(name, **params):
     """A :class:`~robmod.arm.SerialArm` from ``data/robots/NAME.toml`` (or a path), parameters overridden.
 
@@ -185,6 +205,7 @@ def load(name, **params):
             links.append(Link(joint=row["joint"], qlim=qlim, **fields))
         except ValueError as exc:
             raise ValueError(f"{where}: {exc}") from None
+    _check_singularities(spec, names_, len(links))
     base = _transform(spec["base"], names_, f"{spec['file']}: base") if "base" in spec else None
     tool = _transform(spec["tool"], names_, f"{spec['file']}: tool") if "tool" in spec else None
     try:

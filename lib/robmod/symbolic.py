@@ -117,6 +117,17 @@ def fkine(arm, base=True, tool=True):
     return simplify(T * _transform("tool", arm)) if tool else T
 
 
+def jacobian(arm):
+    """Geometric Jacobian J(q) in sympy, eq. (3.30): [z_{i-1} × (p_e − p_{i-1}); z_{i-1}] or [z_{i-1}; 0]."""
+    T = frames(arm)
+    p_e = simplify(T[-1] * _transform("tool", arm))[:3, 3]
+    cols = []
+    for link, F in zip(arm.links, T[:-1], strict=True):
+        z, p = F[:3, 2], F[:3, 3]
+        cols.append(z.cross(p_e - p).col_join(z) if link.revolute else z.col_join(sp.zeros(3, 1)))
+    return simplify(sp.Matrix.hstack(*cols))
+
+
 def _short(angle, joints):
     """'12' for ϑ1 + ϑ2 (the slides' c_12, s_12), None for any other argument."""
     terms = sp.Add.make_args(sp.expand(angle))
@@ -183,5 +194,6 @@ def numeric(expr, arm, q):
     return np.asarray(f(), dtype=float)
 
 
-__all__ = ["base", "compact", "dh_matrices", "dh_matrix", "equal", "fkine", "frames", "from_compact", "joint_symbols",
+__all__ = ["base", "compact", "dh_matrices", "dh_matrix", "equal", "fkine", "frames", "from_compact", "jacobian",
+           "joint_symbols",
            "latex", "numeric", "parameter_symbols", "simplify", "tool"]

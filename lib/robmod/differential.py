@@ -1,0 +1,207 @@
+"""Differential kinematics (book 3.2–3.6): analytical Jacobian, singularities, redundancy, inverses.
+
+Functions take Jacobians ``(..., m, n)`` and broadcast over leading axes where the answer has a fixed shape
+(rank, singular values, manipulability, inverses); bases of the range and null space take one matrix.
+
+>>> from robmod import robots, differential as dk
+>>> arm = robots.load("two_link_planar")
+>>> J = dk.task_jacobian(arm.jacobian([0.3, 0.5]), "planar_position")
+>>> bool(np.isclose(np.linalg.det(J), 1.0 * 1.0 * np.sin(0.5)))   # det J = a1 a2 s2
+True
+"""
+
+import math
+import warnings
+
+import numpy as np
+
+from . import orientation as ori
+from ._checks import choice, vectors
+from .errors import KinematicSingularityWarning, RepresentationSingularityWarning, SingularityError
+from .robots import evaluate
+
+#: Rows of the geometric Jacobian [ṗ; ω] that make up each named task space.
+TASKS = {
+    "pose": (0, 1, 2, 3, 4, 5),
+    "position": (0, 1, 2),
+    "orientation": (3, 4, 5),
+    "planar_position": (0, 1),
+    "planar_pose": (0, 1, 5),
+    "position_yaw": (0, 1, 2, 5),
+}
+#: Singular values below RANK_TOL × σ_max count as zero.
+RANK_TOL = 1e-10
+_REPRESENTATIONS = ("zyz", "rpy")
+
+
+def task_jacobian(J, task):
+    """The rows of J for a named task space (``TASKS``), e.g. ``planar_pose`` → [ẋ, ẏ, ω_z] of a planar arm."""
+    choice(task, tuple(TASKS), "task")
+    J = np.asarray(J, dtype=float)
+    if J.ndim < 2 or J.shape[-2] != 6:
+        raise ValueError(f"J must be a geometric Jacobian of shape (..., 6, n); got shape {J.shape}")
+    return J[..., list(TASKS[task]), :]
+
+
+def T_euler(phi, representation="zyz"):
+    """T(φ) with ω = T(φ) φ̇, eq. (3.64): ZYZ [[0, −sφ, cφ sϑ], [0, cφ, sφ sϑ], [1, 0, cϑ]], or RPY."""
+    choice(representation, _REPRESENTATIONS, "representation")
+    phi = vectors(phi, 3, "phi")
+    f, t = phi[..., 0], phi[..., 1]
+    cf, sf, ct, st = np.cos(f), np.sin(f), np.cos(t), np.sin(t)
+    T = np.zeros(phi.shape + (3,))
+    T[..., 0, 1], T[..., 1, 1], T[..., 2, 0] = -sf, cf, 1.0
+    if representation == "zyz":  # ω = z φ̇ + R_z(φ) y ϑ̇ + R_z(φ) R_y(ϑ) z ψ̇
+        T[..., 0, 2], T[..., 1, 2], T[..., 2, 2] = cf * st, sf * st, ct
+    else:  # RPY R_z(φ) R_y(ϑ) R_x(ψ): ω = z φ̇ + R_z(φ) y ϑ̇ + R_z(φ) R_y(ϑ) x ψ̇
+        T[..., 0, 2], T[..., 1, 2], T[..., 2, 2] = cf * ct, sf * ct, -st
+    return T
+
+
+def T_A(phi, representation="zyz"):
+    """T_A(φ) = diag(I, T(φ)), eq. (3.65), so that J = T_A(φ) J_A."""
+    T = T_euler(phi, representation)
+    out = np.zeros(T.shape[:-2] + (6, 6))
+    out[..., :3, :3] = np.eye(3)
+    out[..., 3:, 3:] = T
+    return out
+
+
+def euler_angles(R, representation="zyz", branch="positive"):
+    """φ_e of R in the chosen representation (ZYZ or RPY), with its branch."""
+    choice(representation, _REPRESENTATIONS, "representation")
+    convert = ori.rot_to_euler_zyz if representation == "zyz" else ori.rot_to_rpy
+    return convert(R, branch)
+
+
+def analytical_jacobian(arm, q, representation="zyz", branch="positive", warn_below=1e-6):
+    """J_A(q) = T_A⁻¹(φ_e) J(q), eq. (3.66): rows [ṗ_e; φ̇_e] for φ_e in ZYZ or RPY angles.
+
+    Near a representation singularity (sin ϑ = 0 for ZYZ, cos ϑ = 0 for RPY) T(φ) is ill-conditioned: a
+    RepresentationSingularityWarning is issued where |det T| < ``warn_below``; at the singularity itself
+    no J_A exists and SingularityError is raised (the geometric Jacobian is still fine there).
+    """
+    q = arm.check_q(q)
+    T = arm.fkine(q)
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore", RepresentationSingularityWarning)
+        phi = euler_angles(T[..., :3, :3], representation, branch)
+    det = np.abs(np.linalg.det(T_euler(phi, representation)))
+    what = "sin ϑ" if representation == "zyz" else "cos ϑ"
+    if np.any(det < ori.SINGULAR_TOL):
+        i = np.unravel_index(np.argmin(det), det.shape) if det.ndim else ()
+        raise SingularityError(f"the analytical Jacobian ({representation.upper()}) does not exist at q = "
+                               f"{np.round(q[i], 6).tolist()}: {what} = 0 makes T(φ) singular (representation "
+                               f"singularity); use the geometric Jacobian or another representation")
+    if np.any(det < warn_below):
+        warnings.warn(f"near a representation singularity ({what} = {float(np.min(det)):.2g}): J_A has entries "
+                      f"of order 1/{what}", RepresentationSingularityWarning, stacklevel=2)
+    return np.linalg.solve(T_A(phi, representation), arm.jacobian(q))
+
+
+def singular_values(J):
+    """Singular values σ₁ ≥ … ≥ σ_min(m,n) of J, batched."""
+    return np.linalg.svd(np.asarray(J, dtype=float), compute_uv=False)
+
+
+def rank(J, tol=RANK_TOL):
+    """ϱ(J): the number of singular values above ``tol`` × σ₁ (absolute ``tol`` when σ₁ < 1), batched."""
+    s = singular_values(J)
+    scale = np.maximum(s[..., :1], 1.0)
+    return np.sum(s > tol * scale, axis=-1)
+
+
+def range_space(J, tol=RANK_TOL):
+    """An orthonormal basis of R(J) as columns, shape (m, ϱ); dim R(J) = ϱ(J) (Sec. 3.4)."""
+    J = np.asarray(J, dtype=float)
+    U, s, _ = np.linalg.svd(J)
+    return U[:, : int(rank(J, tol))]
+
+
+def null_space(J, tol=RANK_TOL):
+    """An orthonormal basis of N(J) as columns, shape (n, n − ϱ); dim R(J) + dim N(J) = n (Sec. 3.4)."""
+    J = np.asarray(J, dtype=float)
+    _, s, Vt = np.linalg.svd(J)
+    return Vt[int(rank(J, tol)):].T
+
+
+def manipulability(J):
+    """w = √det(J Jᵀ), eq. (3.56): the product of the singular values; 0 at a singularity. Batched."""
+    return np.prod(singular_values(J), axis=-1)
+
+
+def velocity_ellipsoid(J):
+    """Axes of the manipulability ellipsoid vᵀ(J Jᵀ)⁻¹v = 1 (Sec. 3.9): directions U (columns) and lengths σ."""
+    U, s, _ = np.linalg.svd(np.asarray(J, dtype=float))
+    return U[..., :, : s.shape[-1]], s
+
+
+def _check_full_rank(J, what):
+    s = singular_values(J)
+    bad = s[..., -1] <= RANK_TOL * np.maximum(s[..., 0], 1.0)
+    if np.any(bad):
+        raise SingularityError(f"{what} does not exist: J is rank-deficient (σ_min = {float(np.min(s[..., -1])):.2g})"
+                               "; the configuration is singular — use dls(J, k) to pass through it")
+    if np.any(s[..., -1] < 1e-6 * np.maximum(s[..., 0], 1.0)):
+        warnings.warn(f"J is close to singular (σ_min = {float(np.min(s[..., -1])):.2g}): {what} has huge entries",
+                      KinematicSingularityWarning, stacklevel=3)
+
+
+def inverse(J):
+    """J⁻¹ of a square Jacobian, eq. (3.47); SingularityError at a singularity, a warning near one."""
+    J = np.asarray(J, dtype=float)
+    if J.ndim < 2 or J.shape[-1] != J.shape[-2]:
+        raise ValueError(f"inverse needs a square Jacobian; got shape {J.shape} (use pinv for m < n)")
+    _check_full_rank(J, "J⁻¹")
+    return np.linalg.inv(J)
+
+
+def pinv(J):
+    """Right pseudo-inverse J† = Jᵀ(J Jᵀ)⁻¹, eq. (3.52), for m ≤ n and full row rank; batched."""
+    J = np.asarray(J, dtype=float)
+    if J.ndim < 2 or J.shape[-2] > J.shape[-1]:
+        raise ValueError(f"pinv needs an m × n Jacobian with m ≤ n; got shape {J.shape}")
+    _check_full_rank(J, "J†")
+    Jt = np.swapaxes(J, -1, -2)
+    return Jt @ np.linalg.inv(J @ Jt)
+
+
+def dls(J, k):
+    """Damped least-squares inverse J* = Jᵀ(J Jᵀ + k² I)⁻¹, eq. (3.59): defined at every configuration."""
+    J = np.asarray(J, dtype=float)
+    if not np.all(np.asarray(k) > 0):
+        raise ValueError(f"the damping factor k must be positive; got {k}")
+    Jt = np.swapaxes(J, -1, -2)
+    k2 = np.asarray(k, dtype=float)[..., None, None] ** 2
+    return Jt @ np.linalg.inv(J @ Jt + k2 * np.eye(J.shape[-2]))
+
+
+def null_projector(J):
+    """P = I − J†J, eq. (3.54): projects joint velocities onto N(J) (internal motions)."""
+    J = np.asarray(J, dtype=float)
+    return np.eye(J.shape[-1]) - pinv(J) @ J
+
+
+def singularities(arm, q, tol=1e-6):
+    """The kinds of kinematic singularity at q, as named in the robot file (e.g. ['elbow', 'wrist']).
+
+    The file's ``[singularities]`` table gives each kind as an expression of the joints (q1, q2, … numbered
+    as on the slides) that vanishes exactly there; a robot without one gets the rank test of its task
+    Jacobian (['rank-deficient (rank r < m)'] or []).
+    """
+    q = arm.check_q(q)
+    if q.ndim != 1:
+        raise ValueError(f"singularities takes one configuration; got q of shape {q.shape}")
+    table = (arm.spec or {}).get("singularities")
+    if table:
+        names = {"pi": math.pi, "sin": math.sin, "cos": math.cos, "sqrt": math.sqrt, **arm.spec["parameters"]}
+        names.update({f"q{i + arm.first_joint}": float(v) for i, v in enumerate(q)})
+        return [kind for kind, expr in table.items() if abs(evaluate(expr, names)) < tol]
+    J = task_jacobian(arm.jacobian(q), task_of(arm))
+    r, m = int(rank(J, tol)), min(J.shape)
+    return [f"rank-deficient (rank {r} < {m})"] if r < m else []
+
+
+def task_of(arm):
+    """The robot file's natural task space (``task = ...``), else 'pose'."""
+    return (arm.spec or {}).get("task", "pose")
