@@ -182,12 +182,12 @@ def null_projector(J):
     return np.eye(J.shape[-1]) - pinv(J) @ J
 
 
-def singularities(arm, q, tol=1e-6):
+def singularities(arm, q, tol=1e-6, task=None):
     """The kinds of kinematic singularity at q, as named in the robot file (e.g. ['elbow', 'wrist']).
 
     The file's ``[singularities]`` table gives each kind as an expression of the joints (q1, q2, … numbered
     as on the slides) that vanishes exactly there; a robot without one gets the rank test of its task
-    Jacobian (['rank-deficient (rank r < m)'] or []).
+    Jacobian (``task``, default :func:`task_of`): ['rank-deficient (rank r < m)'] or [].
     """
     q = arm.check_q(q)
     if q.ndim != 1:
@@ -197,11 +197,11 @@ def singularities(arm, q, tol=1e-6):
         names = {"pi": math.pi, "sin": math.sin, "cos": math.cos, "sqrt": math.sqrt, **arm.spec["parameters"]}
         names.update({f"q{i + arm.first_joint}": float(v) for i, v in enumerate(q)})
         return [kind for kind, expr in table.items() if abs(evaluate(expr, names)) < tol]
-    J = task_jacobian(arm.jacobian(q), task_of(arm))
+    J = task_jacobian(arm.jacobian(q), task or task_of(arm))
     r, m = int(rank(J, tol)), min(J.shape)
     return [f"rank-deficient (rank {r} < {m})"] if r < m else []
 
 
 def task_of(arm):
-    """The robot file's natural task space (``task = ...``), else 'pose'."""
-    return (arm.spec or {}).get("task", "pose")
+    """The robot file's natural task space (``task = ...``), else 'planar_pose' for a planar arm or 'pose'."""
+    return (arm.spec or {}).get("task", "planar_pose" if arm.planar else "pose")

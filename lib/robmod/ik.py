@@ -85,7 +85,7 @@ def within_limits(arm, sols):
             lo, hi = lim[i]
             if np.isnan(lo):
                 continue
-            if link.revolute:
+            if link.revolute and not lo <= q[i] <= hi:  # the nearest 2π-equivalent angle above lo
                 k = np.ceil((lo - q[i]) / (2 * np.pi))
                 q[i] += 2 * np.pi * k if q[i] + 2 * np.pi * k <= hi else 0.0
             if not lo - 1e-12 <= q[i] <= hi + 1e-12:
@@ -275,7 +275,7 @@ def spherical(arm, p, limits=False):
     root = np.sqrt(max(rho2, 0.0))
     rows, labels = [], []
     for sign, label in ((1.0, "arm forward"), (-1.0, "arm backward")):
-        t1 = 2 * np.arctan2(-px + sign * root, d2 + py)  # from −s1 p_x + c1 p_y = d2 (half-angle form)
+        t1 = np.arctan2(py, px) - np.arctan2(d2, sign * root)  # −s1 p_x + c1 p_y = ρ sin(atan2(p_y, p_x) − ϑ1) = d2
         c1, s1 = np.cos(t1), np.sin(t1)
         forward = c1 * px + s1 * py  # = s2 d3
         t2 = np.arctan2(forward, pz)

@@ -10,7 +10,7 @@ Every function draws into ``ax`` (made when not given) and returns it, so figure
 import matplotlib.pyplot as plt
 import numpy as np
 
-from . import transforms
+from . import differential, transforms
 
 AXIS_COLORS = ("tab:red", "tab:green", "tab:blue")  # x, y, z
 LINK_COLOR = "0.25"
@@ -140,3 +140,35 @@ def rotation(R, ax=None, label="R", reference=True, axis_names=("x'", "y'", "z'"
         ax.text(*(1.1 * R[:, j]), name, fontsize=10)
     _set_cube(ax, np.zeros(3), 1.1, unit="")
     return ax
+
+
+def ellipse(center, U, lengths, ax=None, color="tab:purple", alpha=0.8, label=None):
+    """Draw the ellipse (2-D) or ellipsoid (3-D) centred at ``center`` with semi-axes lengths[i] U[:, i]."""
+    center, U, lengths = np.asarray(center, float), np.asarray(U, float), np.asarray(lengths, float)
+    dim = U.shape[0]
+    ax = axes(dim, ax)
+    if dim == 2:
+        t = np.linspace(0, 2 * np.pi, 120)
+        pts = center[:2, None] + U @ (lengths[:, None] * np.stack([np.cos(t), np.sin(t)]))
+        ax.plot(pts[0], pts[1], color=color, alpha=alpha, label=label)
+        for i in range(2):
+            tip = lengths[i] * U[:, i]
+            ax.plot(*np.stack([center[:2] - tip, center[:2] + tip]).T, color=color, lw=0.8, alpha=alpha)
+        return ax
+    u, v = np.meshgrid(np.linspace(0, 2 * np.pi, 24), np.linspace(0, np.pi, 12))
+    sphere = np.stack([np.cos(u) * np.sin(v), np.sin(u) * np.sin(v), np.cos(v)])
+    pts = center[:, None, None] + np.einsum("ij,jkl->ikl", U * lengths, sphere)
+    ax.plot_wireframe(*pts, color=color, alpha=0.35 * alpha, lw=0.5, label=label)
+    return ax
+
+
+def velocity_ellipse(robot, q, ax=None, task=None, scale=0.3, color="tab:purple", label=None):
+    """The manipulability (velocity) ellipse of the end-effector, axes σ_i u_i of J_P (Sec. 3.9), drawn at p_e.
+
+    ``task`` picks the rows (default: planar_position for a planar arm, position otherwise); ``scale``
+    converts m/s per rad/s into metres on the drawing.
+    """
+    task = task or ("planar_position" if robot.planar else "position")
+    J = differential.task_jacobian(robot.jacobian(q), task)
+    U, sigma = differential.velocity_ellipsoid(J)
+    return ellipse(robot.fkine(q)[:3, 3], U, scale * sigma, ax=ax, color=color, label=label)

@@ -15,6 +15,7 @@ import ipywidgets as w
 import matplotlib.pyplot as plt
 import numpy as np
 
+from . import differential as dk
 from . import orientation as ori
 from . import plot
 from .errors import RepresentationSingularityWarning
@@ -64,6 +65,34 @@ def arm_sliders(arm, q0=None, frames=True):
     return w.VBox([w.HBox([w.VBox(sliders), numbers]), out])
 
 
+def jacobian_explorer(arm, q0=None, task=None, scale=0.3):
+    """Joint sliders showing the arm with its velocity ellipse, and J(q), w(q), σ(J) and any singularity, live."""
+    task = task or dk.task_of(arm)
+    lim = joint_ranges(arm)
+    q0 = np.clip(np.zeros(arm.n) if q0 is None else arm.check_q(q0), lim[:, 0], lim[:, 1])
+    sliders = [_slider(name, q0[i], *lim[i], 0.01) for i, name in enumerate(arm.joint_names)]
+    out, numbers = w.Output(), w.HTML()
+
+    def update(*_):
+        q = np.array([s.value for s in sliders])
+        J = dk.task_jacobian(arm.jacobian(q), task)
+        kinds = dk.singularities(arm, q, tol=1e-3)
+        numbers.value = (_matrix_html(J, f"J ({task} rows)") + _matrix_html(dk.singular_values(J), "σ(J)")
+                         + f"<b>w = √det(J Jᵀ) = {dk.manipulability(J):.4f}</b><br>"
+                         + (f"<b style='color:#b00'>singular: {', '.join(kinds)}</b>" if kinds else ""))
+        with out:
+            out.clear_output(wait=True)
+            ax = plot.arm(arm, q)
+            plot.velocity_ellipse(arm, q, ax=ax, scale=scale)
+            ax.set_title(f"{arm.title}: velocity ellipse (×{scale} m per m/s)")
+            plt.show()
+
+    for s in sliders:
+        s.observe(update, names="value")
+    update()
+    return w.VBox([w.HBox([w.VBox(sliders), numbers]), out])
+
+
 _REPRESENTATIONS = {"ZYZ Euler": ori.euler_zyz_to_rot, "RPY": ori.rpy_to_rot}
 
 
@@ -94,4 +123,4 @@ def rotation_explorer(angles=(0.5, 0.6, -0.3), representation="ZYZ Euler"):
     return w.VBox([w.HBox([w.VBox([pick, *sliders]), numbers]), out])
 
 
-__all__ = ["arm_sliders", "joint_ranges", "rotation_explorer"]
+__all__ = ["arm_sliders", "jacobian_explorer", "joint_ranges", "rotation_explorer"]

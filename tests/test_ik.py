@@ -1,0 +1,142 @@
+"""ik: closed-form inverse kinematics — FK∘IK = target for every solution, counts, boundary, errors."""
+
+import warnings
+
+import numpy as np
+import pytest
+from hypothesis import given
+from hypothesis import strategies as st
+from strategies import configurations
+
+from robmod import differential as dk
+from robmod import ik, robots
+from robmod.errors import KinematicSingularityWarning
+
+ARMS = {name: robots.load(name) for name in robots.names()}
+
+
+def yaw(T):
+    return np.arctan2(T[..., 1, 0], T[..., 0, 0])
+
+
+def same_angles(a, b, tol=1e-7):
+    return np.abs(np.angle(np.exp(1j * (np.asarray(a) - np.asarray(b))))).max() < tol
+
+
+# robot: (solver taking (arm, T) and returning Solutions, the part of the pose that is the target, count)
+CASES = {
+    "two_link_planar": (lambda arm, T: ik.two_link_planar(arm, T[:2, 3]), lambda T: T[..., :2, 3], 2),
+    "three_link_planar": (lambda arm, T: ik.three_link_planar(arm, np.r_[T[:2, 3], yaw(T)]),
+                          lambda T: np.concatenate([T[..., :2, 3], np.cos(yaw(T))[..., None]], -1), 2),
+    "anthropomorphic": (lambda arm, T: ik.anthropomorphic(arm, T[:3, 3]), lambda T: T[..., :3, 3], 4),
+    "spherical_wrist": (lambda arm, T: ik.spherical_wrist(arm, T[:3, :3]), lambda T: T[..., :3, :3], 2),
+    "anthropomorphic_spherical_wrist": (ik.anthropomorphic_spherical_wrist, lambda T: T, 8),
+    "scara": (lambda arm, T: ik.scara(arm, T[:3, 3], yaw(T)), lambda T: T, 2),
+    "spherical": (lambda arm, T: ik.spherical(arm, T[:3, 3]), lambda T: T[..., :3, 3], 2),
+}
+
+
+@pytest.mark.parametrize("name", sorted(CASES))
+@given(data=st.data())
+def test_fk_of_every_solution_is_the_target_and_the_original_q_is_found(name, data):
+    arm = ARMS[name]
+    solve, target, count = CASES[name]
+    q = data.draw(configurations(arm))
+    T = arm.fkine(q)
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore", KinematicSingularityWarning)
+        sols = solve(arm, T)
+    assert sols.shape == (count, arm.n) and len(sols.labels) == count
+    assert np.allclose(target(arm.fkine(sols.q)), target(T), atol=1e-9)
+    revolute = np.array([link.revolute for link in arm.links])
+    found = [same_angles(s[revolute], q[revolute], 1e-6) and np.allclose(s[~revolute], q[~revolute]) for s in sols]
+    assert any(found) or dk.singularities(arm, q)  # at a singularity the original q is one of infinitely many
+
+
+def test_a_generic_anthropomorphic_target_has_four_distinct_labelled_solutions():
+    sols = ik.anthropomorphic(ARMS["anthropomorphic"], [0.5, 0.3, 0.4])
+    assert len({tuple(np.round(s, 6)) for s in sols}) == 4
+    assert set(sols.labels) == {f"shoulder {s}, elbow {e}" for s in ("right", "left") for e in ("up", "down")}
+
+
+@given(configurations(ARMS["anthropomorphic"]))
+def test_elbow_up_means_the_elbow_above_the_shoulder_wrist_line(q):
+    arm = ARMS["anthropomorphic"]
+    p = arm.fkine(q)[:3, 3]
+    if np.hypot(*p[:2]) < 1e-3 or abs(np.sin(q[2])) < 1e-3:
+        return
+    sols = ik.anthropomorphic(arm, p)
+    rho_w = np.hypot(*p[:2])
+    for s, label in zip(sols, sols.labels, strict=True):
+        elbow = arm.points(s)[2]  # origin of frame 2: the elbow
+        h = p[:2] / rho_w
+        above = elbow[2] * rho_w - p[2] * (elbow[:2] @ h) > 0
+        assert ("elbow up" in label) == above
+
+
+def test_two_link_labels_follow_the_book():
+    sols = ik.two_link_planar(ARMS["two_link_planar"], [1.5, 0.0])
+    assert sols.labels == ("elbow down", "elbow up")
+    assert sols.q[0, 1] > 0 and sols.q[1, 1] < 0  # s2 > 0 is elbow down
+
+
+@pytest.mark.parametrize("shrink", [0.0, 1e-13, 1e-10])
+def test_near_the_workspace_boundary(shrink):
+    arm = ARMS["two_link_planar"]
+    p = np.array([2.0 - shrink, 0.0])
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore", KinematicSingularityWarning)
+        sols = ik.two_link_planar(arm, p)
+    assert np.allclose(arm.fkine(sols.q)[:, :2, 3], p, atol=1e-6)
+
+
+def test_boundary_and_shoulder_singularities_warn():
+    with pytest.warns(KinematicSingularityWarning, match="workspace boundary"):
+        ik.two_link_planar(ARMS["two_link_planar"], [0.0, 2.0])
+    with pytest.warns(KinematicSingularityWarning, match="shoulder singularity"):
+        sols = ik.anthropomorphic(ARMS["anthropomorphic"], [0.0, 0.0, 0.7])
+    assert np.allclose(ARMS["anthropomorphic"].fkine(sols.q)[:, :3, 3], [0, 0, 0.7])
+    with pytest.warns(KinematicSingularityWarning, match="wrist singularity"):
+        sols = ik.spherical_wrist(ARMS["spherical_wrist"], np.eye(3))
+    assert np.allclose(ARMS["spherical_wrist"].fkine(sols.q)[:, :3, :3], np.eye(3))
+
+
+@pytest.mark.parametrize("call, message", [
+    (lambda: ik.two_link_planar(ARMS["two_link_planar"], [3.0, 0.0]), r"out of reach.* 3 > a1 \+ a2 = 2"),
+    (lambda: ik.two_link_planar(robots.load("two_link_planar", a2=0.5), [0.2, 0.0]), r"0.2 < \|a1 − a2\| = 0.5"),
+    (lambda: ik.two_link_planar(ARMS["two_link_planar"], [1.0, 0.0, 0.3]), "moves in the plane z = 0"),
+    (lambda: ik.two_link_planar(ARMS["two_link_planar"], [1.0]), r"p = \[p_x, p_y\]"),
+    (lambda: ik.three_link_planar(ARMS["three_link_planar"], [1.4, 0.0, np.pi]), "wrist point p_W"),
+    (lambda: ik.anthropomorphic(ARMS["anthropomorphic"], [1.0, 1.0, 0.0]), "out of reach"),
+    (lambda: ik.spherical(ARMS["spherical"], [0.1, 0.0, 0.5]), "less than the shoulder offset d2"),
+    (lambda: ik.anthropomorphic(ARMS["puma560"], [0.3, 0.0, 0.2]), "solves a RRR arm; puma560 is RRRRRR"),
+    (lambda: ik.anthropomorphic(ARMS["spherical_wrist"], [0.3, 0.0, 0.2]), r"assumes alpha_4 = 1.571"),
+    (lambda: ik.spherical_wrist(ARMS["spherical_wrist"], np.eye(3) * 2), "rotation matrix"),
+])
+def test_errors_say_why(call, message):
+    with pytest.raises(ValueError, match=message):
+        call()
+
+
+def test_joint_limits_filter_on_request():
+    arm = ARMS["three_link_planar"]  # q2 ∈ [−π/2, π/2], q3 ∈ [−3π/2, −π/2]
+    x = np.r_[arm.fkine([0.2, 0.5, -2.0])[:2, 3], 0.2 + 0.5 - 2.0]
+    all_ = ik.three_link_planar(arm, x)
+    kept = ik.three_link_planar(arm, x, limits=True)
+    assert len(all_) == 2 and len(kept) == 1 and kept.labels == ("elbow down",)
+    assert np.allclose(kept.q[0], [0.2, 0.5, -2.0])
+    lim = arm.qlim
+    assert np.all((kept.q >= lim[:, 0]) & (kept.q <= lim[:, 1]))
+
+
+@pytest.mark.filterwarnings("ignore::robmod.errors.KinematicSingularityWarning")
+def test_no_solution_within_limits_names_the_joints():
+    arm = ARMS["three_link_planar"]
+    with pytest.raises(ValueError, match=r"no solution of three_link_planar lies within its joint limits: elbow down"):
+        ik.three_link_planar(arm, [0.5, 0.0, 0.0], limits=True)
+
+
+def test_solutions_behave_like_an_array():
+    sols = ik.two_link_planar(ARMS["two_link_planar"], [1.0, 1.0])
+    assert np.asarray(sols).shape == (2, 2) and len(list(sols)) == 2 and np.allclose(sols[1], sols.q[1])
+    assert "elbow down" in repr(sols)
