@@ -172,3 +172,100 @@ def velocity_ellipse(robot, q, ax=None, task=None, scale=0.3, color="tab:purple"
     J = differential.task_jacobian(robot.jacobian(q), task)
     U, sigma = differential.velocity_ellipsoid(J)
     return ellipse(robot.fkine(q)[:3, 3], U, scale * sigma, ax=ax, color=color, label=label)
+
+
+def _time_axes(ax, ylabel, title=None):
+    ax.set_xlabel("t [s]")
+    ax.set_ylabel(ylabel)
+    ax.grid(True, alpha=0.3)
+    if title:
+        ax.set_title(title, fontsize=10)
+
+
+def clik_report(res, arm=None, title=None, log_errors=True):
+    """The textbook's CLIK figure (Sec. 3.7.7): joint positions, joint velocities, ‖e_P‖ and |e_O| (or w) over t.
+
+    With ``arm`` the joint limits of its robot file are drawn dashed on the joint positions.
+    Returns the figure (2 × 2 panels).
+    """
+    fig, axs = plt.subplots(2, 2, figsize=(10, 7))
+    for i in range(res.q.shape[1]):
+        line, = axs[0, 0].plot(res.t, res.q[:, i], label=f"q{i + 1}")
+        axs[0, 1].plot(res.t, res.qdot[:, i], color=line.get_color(), label=f"q̇{i + 1}")
+        if arm is not None and not np.isnan(arm.qlim[i, 0]):
+            for limit in arm.qlim[i]:
+                axs[0, 0].axhline(limit, ls="--", lw=0.8, color=line.get_color())
+    _time_axes(axs[0, 0], "[rad]", "joint positions")
+    _time_axes(axs[0, 1], "[rad/s]", "joint velocities")
+    axs[0, 0].legend(fontsize=8)
+    axs[0, 1].legend(fontsize=8)
+    plot_err = axs[1, 0].semilogy if log_errors else axs[1, 0].plot
+    plot_err(res.t, np.maximum(res.position_error, 1e-16))
+    _time_axes(axs[1, 0], "[m]", "norm of the position error ‖e_P‖")
+    if res.w is not None:
+        axs[1, 1].plot(res.t, res.w)
+        _time_axes(axs[1, 1], "w(q)", "secondary objective")
+    else:
+        plot_o = axs[1, 1].semilogy if log_errors else axs[1, 1].plot
+        plot_o(res.t, np.maximum(res.orientation_error_norm, 1e-16))
+        _time_axes(axs[1, 1], "[rad]", "orientation error |e_O|")
+    fig.suptitle(title or f"{res.scheme} ({res.task})")
+    fig.tight_layout()
+    return fig
+
+
+def clik_compare(results, labels, quantity="position_error", ax=None, log=True):
+    """One quantity of several CLIK runs on one axes (e.g. the open-loop drift against the closed loop)."""
+    ax = ax or plt.figure(figsize=(6, 3.5)).add_subplot()
+    for res, label in zip(results, labels, strict=True):
+        y = getattr(res, quantity)
+        (ax.semilogy if log else ax.plot)(res.t, np.maximum(y, 1e-16) if log else y, label=label)
+    _time_axes(ax, quantity.replace("_", " "))
+    ax.legend(fontsize=8)
+    return ax
+
+
+def animate(robot, q, t=None, frames=40, path=None, obstacle=None, interval=None, figsize=(4.5, 4.5)):
+    """An animation of ``robot`` along the joint trajectory ``q`` (N, n): use ``HTML(anim.to_jshtml())``.
+
+    ``path`` (M, 2 or 3) is drawn as the desired path; ``obstacle`` = (center, radius) as a circle or sphere.
+    The figure is closed so that only the animation is shown; ``frames`` samples are taken along q.
+    """
+    from matplotlib import animation
+
+    q = robot.check_q(q)
+    idx = np.linspace(0, len(q) - 1, min(frames, len(q))).round().astype(int)
+    dim = 2 if robot.planar else 3
+    ax = axes(dim, figsize=figsize)
+    fig = ax.figure
+    if path is not None:
+        ax.plot(*np.asarray(path)[:, :dim].T, "--", color="tab:blue", lw=1)
+    if obstacle is not None:
+        c, r = obstacle
+        if dim == 2:
+            ax.add_patch(plt.Circle(c[:2], r, color="tab:red", alpha=0.4))
+        else:
+            ax.scatter(*c, s=80, color="tab:red")
+    pts = robot.points(q[idx])
+    line = ax.plot([], [], "-o", color=LINK_COLOR, lw=4, ms=6, mfc="white")[0] if dim == 2 else None
+    if dim == 2:
+        reach = _reach(robot)
+        ax.set_xlim(-1.1 * reach, 1.1 * reach)
+        ax.set_ylim(-1.1 * reach, 1.1 * reach)
+    else:
+        line = ax.plot([], [], [], "-o", color=LINK_COLOR, lw=4, ms=6, mfc="white")[0]
+        _set_cube(ax, robot.base[:3, 3] + [0, 0, 0.25 * _reach(robot)], 0.75 * _reach(robot))
+    label = ax.set_title("")
+
+    def draw(k):
+        line.set_data(pts[k, :, 0], pts[k, :, 1])
+        if dim == 3:
+            line.set_3d_properties(pts[k, :, 2])
+        if t is not None:
+            label.set_text(f"t = {t[idx[k]]:.2f} s")
+        return (line,)
+
+    step = interval or (1000 * (t[-1] - t[0]) / len(idx) if t is not None else 100)
+    anim = animation.FuncAnimation(fig, draw, frames=len(idx), interval=step, blit=False)
+    plt.close(fig)
+    return anim

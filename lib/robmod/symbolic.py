@@ -128,6 +128,27 @@ def jacobian(arm):
     return simplify(sp.Matrix.hstack(*cols))
 
 
+def compile_kinematics(arm):
+    """Generated numeric code for one configuration: f(q) → (T_e 3×4, J 6×n) as arrays, from this arm's table.
+
+    The DH chain is multiplied out in sympy once (with the arm's numeric parameters), common subexpressions
+    are shared and the result is compiled for scalars (``math``): a single call costs microseconds, which is
+    what a 4000-step CLIK behind a slider needs. Agrees with ``arm.fkine``/``arm.jacobian`` to round-off.
+    """
+    params = parameter_symbols(arm)
+    values = {params[k]: v for k, v in (arm.spec["parameters"] if arm.spec else {}).items()}
+    T = fkine(arm).subs(values)
+    J = jacobian(arm).subs(values)
+    f = sp.lambdify([joint_symbols(arm)], list(T[:3, :]) + list(J), modules="math", cse=True)
+    n = arm.n
+
+    def kinematics(q):
+        out = np.array(f(q.tolist() if isinstance(q, np.ndarray) else list(q)), dtype=float)
+        return out[:12].reshape(3, 4), out[12:].reshape(6, n)
+
+    return kinematics
+
+
 def _short(angle, joints):
     """'12' for ϑ1 + ϑ2 (the slides' c_12, s_12), None for any other argument."""
     terms = sp.Add.make_args(sp.expand(angle))
@@ -194,6 +215,5 @@ def numeric(expr, arm, q):
     return np.asarray(f(), dtype=float)
 
 
-__all__ = ["base", "compact", "dh_matrices", "dh_matrix", "equal", "fkine", "frames", "from_compact", "jacobian",
-           "joint_symbols",
-           "latex", "numeric", "parameter_symbols", "simplify", "tool"]
+__all__ = ["base", "compact", "compile_kinematics", "dh_matrices", "dh_matrix", "equal", "fkine", "frames",
+           "from_compact", "jacobian", "joint_symbols", "latex", "numeric", "parameter_symbols", "simplify", "tool"]

@@ -1,0 +1,137 @@
+"""Secondary objectives w(q) for redundant arms, with their gradients (book 3.5.1, slides 002 "Use of Redundancy").
+
+Each objective is an :class:`Objective` with ``value(q)`` and ``gradient(q)`` (both batched over leading
+axes); the pseudo-inverse CLIK climbs it through q̇₀ = k₀ (∂w/∂q)ᵀ projected on N(J)::
+
+    >>> from robmod import robots, objectives
+    >>> w = objectives.joint_limits(robots.load("three_link_planar"))
+    >>> float(w.value([0.0, 0.0, -np.pi])) == 0.0    # every joint at the middle of its range: the maximum
+    True
+"""
+
+from dataclasses import dataclass
+from typing import Callable
+
+import numpy as np
+
+from . import differential
+
+
+@dataclass(frozen=True)
+class Objective:
+    """A secondary objective: its name, w(q) and ∂w/∂q (each ``(..., n)`` → ``(...)`` and ``(..., n)``)."""
+
+    name: str
+    value: Callable
+    gradient: Callable
+
+
+def _fd_gradient(f, q, h=1e-6):
+    """Central-difference gradient of a scalar function of q, batched: an independent check, and the fallback."""
+    q = np.asarray(q, dtype=float)
+    g = np.empty(q.shape)
+    for i in range(q.shape[-1]):
+        dq = np.zeros(q.shape[-1])
+        dq[i] = h
+        g[..., i] = (f(q + dq) - f(q - dq)) / (2 * h)
+    return g
+
+
+def numeric_gradient(objective, q, h=1e-6):
+    """∂w/∂q of ``objective`` by central differences (to check an analytic gradient)."""
+    return _fd_gradient(objective.value, q, h)
+
+
+def manipulability(arm, task=None):
+    """w(q) = √det(J(q) Jᵀ(q)), eq. (3.56), for the task rows of J; gradient by central differences."""
+    task = task or differential.task_of(arm)
+
+    def value(q):
+        return differential.manipulability(differential.task_jacobian(arm.jacobian(q), task))
+
+    return Objective("manipulability", value, lambda q: _fd_gradient(value, q))
+
+
+def sines_squared(arm, joints=(2, 3)):
+    """The slides' manipulability measure of the three-link arm, w(ϑ2, ϑ3) = ½ (s2² + s3²), with its gradient."""
+    idx = [j - arm.first_joint for j in joints]
+    if any(not 0 <= i < arm.n for i in idx):
+        raise ValueError(f"joints must be numbered {arm.first_joint}…{arm.n + arm.first_joint - 1}; got {joints}")
+
+    def value(q):
+        q = arm.check_q(q)
+        return 0.5 * np.sum(np.sin(q[..., idx]) ** 2, axis=-1)
+
+    def gradient(q):
+        q = arm.check_q(q)
+        g = np.zeros(q.shape)
+        g[..., idx] = np.sin(q[..., idx]) * np.cos(q[..., idx])
+        return g
+
+    return Objective("½(s2² + s3²)", value, gradient)
+
+
+def joint_limits(arm):
+    """Distance from the mechanical joint limits, w(q) = −1/(2n) Σ ((q_i − q̄_i)/(q_iM − q_im))², eq. (3.58)."""
+    lim = arm.qlim
+    if np.any(np.isnan(lim)):
+        missing = [arm.joint_names[i] for i in np.flatnonzero(np.isnan(lim[:, 0]))]
+        raise ValueError(f"joint_limits needs qlim for every joint of {arm.label}; missing for {missing}")
+    mid, span, n = lim.mean(axis=1), lim[:, 1] - lim[:, 0], arm.n
+
+    def value(q):
+        q = arm.check_q(q)
+        return -np.sum(((q - mid) / span) ** 2, axis=-1) / (2 * n)
+
+    def gradient(q):
+        return -(arm.check_q(q) - mid) / span**2 / n
+
+    return Objective("distance from joint limits", value, gradient)
+
+
+def _closest_on_segments(points, c):
+    """Distance from c to the polyline through ``points`` (..., k, d): its value, segment index and parameter λ."""
+    a, b = points[..., :-1, :], points[..., 1:, :]
+    ab = b - a
+    lam = np.clip(np.sum((c - a) * ab, -1) / np.maximum(np.sum(ab * ab, -1), 1e-300), 0.0, 1.0)
+    closest = a + lam[..., None] * ab
+    d = np.linalg.norm(c - closest, axis=-1)
+    i = np.argmin(d, axis=-1)
+    take = lambda x: np.take_along_axis(x, i[..., None], -1)[..., 0]  # noqa: E731
+    return take(d), i, take(lam)
+
+
+def obstacle(arm, center, radius=0.0):
+    """Distance of the links from a spherical (circular) obstacle, w(q) = min_i dist(c, link_i) − radius.
+
+    The links are the segments between consecutive frame origins (``arm.points``). The gradient is exact:
+    at the closest point x* = o_i + λ (o_{i+1} − o_i), ∂w/∂q = (x* − c)ᵀ/‖x* − c‖ ((1 − λ) J_{o_i} + λ J_{o_{i+1}}).
+    """
+    c = np.asarray(center, dtype=float)
+    dim = c.shape[-1] if c.ndim else 0
+    if dim not in (2, 3):
+        raise ValueError(f"center must be a point [x, y] or [x, y, z]; got {center!r}")
+
+    def value(q):
+        pts = arm.points(q)[..., :-1, :dim]
+        return _closest_on_segments(pts, c)[0] - radius
+
+    def gradient(q):
+        q = arm.check_q(q)
+        frames = arm.fkine_all(q)
+        o, z = frames[..., :3, 3], frames[..., :3, 2]
+        d, i, lam = _closest_on_segments(o[..., :dim], c)
+        revolute = np.array([link.revolute for link in arm.links])
+        # J_{o_k} column j (j < k): z_j × (o_k − o_j) for a revolute joint, z_j for a prismatic one
+        ok = lambda k: np.take_along_axis(o, k[..., None, None], -2)[..., 0, :]  # noqa: E731
+        x = (1 - lam)[..., None] * ok(i) + lam[..., None] * ok(i + 1)
+        j = np.arange(arm.n)
+        zj, oj = z[..., :-1, :], o[..., :-1, :]
+        cols_a = np.where(revolute[:, None], np.cross(zj, ok(i)[..., None, :] - oj), zj)
+        cols_b = np.where(revolute[:, None], np.cross(zj, ok(i + 1)[..., None, :] - oj), zj)
+        Jx = ((1 - lam)[..., None, None] * cols_a * (j < i[..., None])[..., None]
+              + lam[..., None, None] * cols_b * (j < (i + 1)[..., None])[..., None])
+        u = (x[..., :dim] - c) / np.maximum(d, 1e-300)[..., None]
+        return np.einsum("...d,...jd->...j", u, Jx[..., :dim])
+
+    return Objective("distance from the obstacle", value, gradient)

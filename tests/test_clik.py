@@ -1,0 +1,170 @@
+"""clik: each scheme on small cases with known behaviour, the slides' comparison, and clear errors."""
+
+import numpy as np
+import pytest
+
+from robmod import clik, objectives, robots
+from robmod import trajectory as traj
+from robmod.errors import KinematicSingularityWarning, SingularityError
+
+PI = np.pi
+THREE = robots.load("three_link_planar")
+Q0 = np.array([PI, -PI / 2, -PI / 2])
+
+
+def constant(x):
+    x = np.asarray(x, dtype=float)
+    return traj.Reference(x=lambda t: np.broadcast_to(x, np.shape(t) + x.shape),
+                          xdot=lambda t: np.zeros(np.shape(t) + x.shape),
+                          xddot=lambda t: np.zeros(np.shape(t) + x.shape))
+
+
+def slide_reference(position_only=False):
+    """The comparison's p_d(t) = [0.25(1 − cos πt), 0.25(2 + sin πt)], φ_d(t) = sin(πt/24)."""
+    x = lambda t: np.stack([0.25 * (1 - np.cos(PI * t)), 0.25 * (2 + np.sin(PI * t)), np.sin(PI * t / 24)], -1)  # noqa: E731
+    xd = lambda t: np.stack([0.25 * PI * np.sin(PI * t), 0.25 * PI * np.cos(PI * t),  # noqa: E731
+                             PI / 24 * np.cos(PI * t / 24)], -1)
+    xdd = lambda t: np.stack([0.25 * PI**2 * np.cos(PI * t), -0.25 * PI**2 * np.sin(PI * t),  # noqa: E731
+                              -(PI / 24) ** 2 * np.sin(PI * t / 24)], -1)
+    if position_only:
+        return traj.Reference(x=lambda t: x(t)[..., :2], xdot=lambda t: xd(t)[..., :2], xddot=lambda t: xdd(t)[..., :2])
+    return traj.Reference(x=x, xdot=xd, xddot=xdd)
+
+
+def test_the_initial_configuration_is_on_the_path():
+    T = THREE.fkine(Q0)
+    assert np.allclose(T[:2, 3], [0.0, 0.5]) and np.isclose(np.arctan2(T[1, 0], T[0, 0]), 0.0)
+    assert np.allclose(slide_reference().x(0.0), [0.0, 0.5, 0.0])
+
+
+def test_closed_loop_is_orders_of_magnitude_better_than_open_loop():
+    K = np.diag([500, 500, 100])
+    closed = clik.simulate(THREE, slide_reference(), Q0, "inverse", "planar_pose", K, T=4.0, dt=1e-3)
+    opened = clik.simulate(THREE, slide_reference(), Q0, "open_loop", "planar_pose", K, T=4.0, dt=1e-3)
+    assert closed.t.shape == (4001,) and np.isclose(closed.t[-1], 4.0)
+    assert closed.position_error.max() < 1e-4 and opened.position_error.max() > 1e-3
+    assert opened.position_error.max() > 100 * closed.position_error.max()
+    assert opened.position_error[-1] > opened.position_error[1000]  # the open loop drifts
+
+
+def test_fast_and_generic_kinematics_give_the_same_run():
+    a = clik.simulate(THREE, slide_reference(), Q0, "inverse", "planar_pose", np.diag([500, 500, 100]), T=0.5)
+    b = clik.simulate(THREE, slide_reference(), Q0, "inverse", "planar_pose", np.diag([500, 500, 100]), T=0.5,
+                      fast=False)
+    assert np.allclose(a.q, b.q, atol=1e-12) and np.allclose(a.e, b.e, atol=1e-12)
+
+
+@pytest.mark.parametrize("k", [5.0, 20.0])
+def test_inverse_scheme_error_decays_like_exp_minus_K_t(k):
+    """With ẋ_d = 0, ė = −K e: after Euler steps e_k = (1 − k Δt)^k e_0 (to first order in e)."""
+    x0 = THREE.fkine(Q0)
+    target = [x0[0, 3] + 1e-4, x0[1, 3] - 1e-4, 2e-4]
+    res = clik.simulate(THREE, constant(target), Q0, "inverse", "planar_pose", k, T=0.5, dt=1e-3)
+    expected = (1 - k * 1e-3) ** np.arange(501)
+    assert np.allclose(res.e / res.e[0], expected[:, None], atol=1e-3)
+
+
+def test_transpose_decreases_the_lyapunov_function():
+    K = np.diag([50.0, 50.0])
+    res = clik.simulate(THREE, constant([0.4, 0.6]), Q0, "transpose", "planar_position", K, T=2.0, dt=1e-3)
+    V = 0.5 * np.einsum("ki,ij,kj->k", res.e, K, res.e)
+    assert np.all(np.diff(V) <= 1e-15) and V[-1] < 1e-3 * V[0]
+
+
+def test_null_space_motion_leaves_the_task_unchanged_and_raises_w():
+    w = objectives.sines_squared(THREE)
+    q0 = np.array([0.3, 0.4, -0.5])
+    p = THREE.fkine(q0)[:2, 3]
+    res = clik.simulate(THREE, constant(p), q0, "pseudo_inverse", "planar_position", 500, T=1.0,
+                        secondary=w, k0=50.0)
+    assert res.position_error.max() < 1e-5  # Euler steps leave N(J) at second order only
+    assert np.all(np.diff(res.w) >= -1e-12) and res.w[-1] > res.w[0] + 1e-3
+
+
+def test_redundancy_raises_the_slides_manipulability_and_respects_joint_limits():
+    ref, K = slide_reference(position_only=True), np.diag([500, 500])
+    free = clik.simulate(THREE, ref, Q0, "pseudo_inverse", "planar_position", K)
+    with_w = clik.simulate(THREE, ref, Q0, "pseudo_inverse", "planar_position", K,
+                           secondary=objectives.sines_squared(THREE), k0=50)
+    w = objectives.sines_squared(THREE).value
+    assert w(with_w.q).min() > w(free.q).min() + 0.03 and w(with_w.q[-1]) > w(free.q[-1]) + 0.05
+    limits = clik.simulate(THREE, ref, Q0, "pseudo_inverse", "planar_position", K,
+                           secondary=objectives.joint_limits(THREE), k0=250)
+    lim = THREE.qlim
+    assert np.all(limits.q >= lim[:, 0] - 1e-3) and np.all(limits.q <= lim[:, 1] + 1e-3)
+    assert not np.all((free.q >= lim[:, 0]) & (free.q <= lim[:, 1]))  # without the constraint they are violated
+    assert limits.position_error.max() < 1e-3
+
+
+@pytest.mark.parametrize("error", ["euler_zyz", "angle_axis", "quaternion"])
+def test_orientation_errors_converge_on_the_six_dof_arm(error):
+    arm = robots.load("anthropomorphic_spherical_wrist")
+    q0 = np.array([0.2, 0.5, -0.3, 0.4, 0.8, 0.1])
+    from robmod import differential as dk
+
+    T0 = arm.fkine(q0)
+    phi0 = dk.euler_angles(T0[:3, :3])
+    target = np.r_[T0[:3, 3] + [0.02, -0.01, 0.03], phi0 + [0.05, -0.04, 0.06]]
+    res = clik.simulate(arm, constant(target), q0, "inverse", "pose", np.diag([50.0] * 6), T=0.5,
+                        orientation_error=error)
+    assert res.position_error[-1] < 1e-4 * res.position_error[0]
+    assert res.orientation_error_norm[-1] < 1e-4 * res.orientation_error_norm[0]
+    assert np.allclose(arm.fkine(res.q[-1])[:3, 3], target[:3], atol=1e-6)
+
+
+def test_second_order_tracks_the_slide_path():
+    res = clik.simulate(THREE, slide_reference(), Q0, "second_order", "planar_pose", K=np.diag([2500.0] * 3),
+                        KD=np.diag([100.0] * 3))
+    assert res.position_error.max() < 1e-3 and res.position_error[-1] < 1e-4
+
+
+def test_inverse_refuses_a_singularity_warns_near_one_and_dls_passes_through():
+    arm = robots.load("two_link_planar")
+    q0 = np.array([0.3, 0.0])  # stretched: det J = a1 a2 s2 = 0
+    p0 = arm.fkine(q0)[:2, 3]
+    ref = traj.segment(p0, [1.0, 1.0], traj.sinusoidal(1.0, 1.0))
+    message = r"J_A is singular at t = 0\.0000 s, q = \[0\.3, 0\.0\] \(elbow singularity\)"
+    with pytest.raises(SingularityError, match=message):
+        clik.simulate(arm, ref, q0, "inverse", "planar_position", 50, T=1.0)
+    with pytest.warns(KinematicSingularityWarning, match="close to a singularity"):
+        clik.simulate(arm, ref, [0.3, 1e-9], "inverse", "planar_position", 50, T=0.01)
+    res = clik.simulate(arm, ref, q0, "dls", "planar_position", 50, T=1.0, damping=0.05)
+    assert np.all(np.isfinite(res.q)) and res.position_error[-1] < 1e-2
+
+
+def test_transpose_is_stuck_at_the_shoulder_singularity_for_a_path_normal_to_the_arm_plane():
+    arm = robots.load("anthropomorphic")
+    q0 = np.array([0.0, PI / 4, PI / 2])  # a2 c2 + a3 c23 = 0: the wrist on the z0 axis
+    p0 = arm.fkine(q0)[:3, 3]
+    normal = traj.segment(p0, p0 + [0.0, 0.1, 0.0], traj.sinusoidal(1.0, 1.0))  # ν_x = 0 for ϑ1 = 0
+    stuck = clik.simulate(arm, normal, q0, "transpose", "position", 500, T=1.0)
+    assert np.allclose(stuck.q, q0) and stuck.position_error[-1] > 0.099
+    oblique = traj.segment(p0, p0 + [0.05, 0.1, 0.0], traj.sinusoidal(1.0, 1.0))
+    moving = clik.simulate(arm, oblique, q0, "transpose", "position", 500, T=1.0)
+    assert moving.position_error[-1] < 0.5 * stuck.position_error[-1] and not np.allclose(moving.q, q0)
+
+
+def test_summary_row():
+    res = clik.simulate(THREE, slide_reference(), Q0, "inverse", "planar_pose", np.diag([500, 500, 100]), T=0.1)
+    row = res.summary()
+    assert set(row) == {"scheme", "task", "max |e_P|", "max |e_O|", "final |e_P|", "final q"}
+    assert row["final q"].shape == (3,)
+
+
+@pytest.mark.parametrize("kwargs, message", [
+    (dict(scheme="invers"), "scheme must be one of 'open_loop', 'inverse', 'pseudo_inverse'.*got 'invers'"),
+    (dict(K=np.eye(2)), r"K must be a scalar, a vector of 3 gains or an 3 × 3 matrix; got shape \(2, 2\)"),
+    (dict(K=-np.eye(3)), "K must be symmetric positive definite.*diverge"),
+    (dict(q0=[0.0, 0.1]), r"q0 must have 3 joint values"),
+    (dict(scheme="pseudo_inverse", task="planar_position"),
+     "the reference gives 3 components; task 'planar_position' needs 2"),
+    (dict(task="xyz"), "task must be one of"),
+    (dict(scheme="inverse", task="planar_position", ref=slide_reference(True)), "needs a square J_A"),
+    (dict(secondary=objectives.sines_squared(THREE), k0=50), "secondary objective needs scheme='pseudo_inverse'"),
+    (dict(dt=0.0), "need 0 < dt ≤ T"),
+])
+def test_bad_input_gets_a_clear_error(kwargs, message):
+    args = dict(arm=THREE, ref=slide_reference(), q0=Q0, scheme="inverse", task="planar_pose", K=100.0, T=0.1)
+    args.update(kwargs)
+    with pytest.raises(ValueError, match=message):
+        clik.simulate(**args)

@@ -1,0 +1,85 @@
+"""trajectory: timing laws and paths, their derivatives, and the Reference sampled on a grid."""
+
+import numpy as np
+import pytest
+from hypothesis import given
+from hypothesis import strategies as st
+
+from robmod import orientation as ori
+from robmod import trajectory as traj
+
+LAWS = [traj.sinusoidal, traj.cubic, traj.quintic, traj.trapezoidal]
+
+
+def derivative(f, t, h=1e-6):
+    return (f(t + h) - f(t - h)) / (2 * h)
+
+
+@pytest.mark.parametrize("law", LAWS)
+@given(L=st.floats(0.1, 3.0), T=st.floats(0.5, 5.0))
+def test_timing_laws_go_from_0_to_L_with_zero_end_velocities(law, L, T):
+    s = law(L=L, T=T)
+    assert np.isclose(s.s(0.0), 0.0) and np.isclose(s.s(T), L)
+    assert np.isclose(s.sdot(0.0), 0.0, atol=1e-12) and np.isclose(s.sdot(T), 0.0, atol=1e-9)
+    t = np.linspace(0.05, 0.95, 19) * T
+    assert np.allclose(derivative(s.s, t), s.sdot(t), atol=1e-6 * L / T)
+    if law is not traj.trapezoidal:  # its acceleration jumps at the blends
+        assert np.allclose(derivative(s.sdot, t), s.sddot(t), atol=1e-5 * L / T**2)
+    assert np.all(np.diff(s.s(np.linspace(0, T, 200))) >= -1e-12)  # monotonic
+    assert np.isclose(s.s(2 * T), L) and s.sdot(2 * T) == 0.0  # at rest after T
+
+
+def test_sinusoidal_is_the_slide_formula():
+    s = traj.sinusoidal(L=2.0, T=4.0)
+    t = np.linspace(0, 4, 9)
+    assert np.allclose(s.s(t), 1.0 * (1 - np.cos(np.pi * t / 4)))
+
+
+def test_trapezoidal_cruises_at_vmax():
+    s = traj.trapezoidal(L=1.0, T=2.0, vmax=0.75)
+    assert np.isclose(s.sdot(1.0), 0.75)
+    with pytest.raises(ValueError, match=r"vmax must lie in \(L/T, 2L/T\]"):
+        traj.trapezoidal(L=1.0, T=2.0, vmax=0.4)
+
+
+def test_segment_of_case_1():
+    ref = traj.segment([0.8, 0.2], [0.8, -0.2], traj.sinusoidal(L=1.0, T=2.0))
+    t = np.linspace(0, 2, 41)
+    x, xd, xdd = ref.sample(t)
+    assert np.allclose(x[0], [0.8, 0.2]) and np.allclose(x[-1], [0.8, -0.2])
+    assert np.allclose(x[:, 0], 0.8) and np.allclose(xd[:, 0], 0.0)
+    assert np.allclose(np.gradient(x[:, 1], t), xd[:, 1], atol=2e-2)
+
+
+def test_circle_stays_on_the_circle_with_the_right_velocity():
+    ref = traj.circle([0.1, 0.2, 0.3], 0.5, traj.quintic(L=np.pi, T=2.0), normal=[0, 0, 1])
+    t = np.linspace(0.1, 1.9, 10)
+    x, xd, xdd = ref.sample(t)
+    assert np.allclose(np.linalg.norm(x - [0.1, 0.2, 0.3], axis=1), 0.5)
+    assert np.allclose(derivative(ref.x, t), xd, atol=1e-6)
+    assert np.allclose(derivative(ref.xdot, t), xdd, atol=1e-5)
+
+
+def test_rotation_about_an_axis():
+    R, w, wdot = traj.rotation_about_axis(ori.rotx(0.3), [0, 0, 1], traj.sinusoidal(L=2 * np.pi, T=2.0))
+    assert np.allclose(R(0.0), ori.rotx(0.3)) and np.allclose(R(2.0), ori.rotx(0.3))
+    t, h = 0.7, 1e-6
+    S = (R(t + h) - R(t - h)) / (2 * h) @ R(t).T  # Ṙ Rᵀ = S(ω)
+    assert np.allclose(ori.unskew(0.5 * (S - S.T)), w(t), atol=1e-6)
+
+
+def test_stack_and_a_non_broadcasting_callable():
+    pos = traj.segment([0.0, 0.0], [1.0, 1.0], traj.cubic(1.0, 1.0))
+    angle = traj.Reference(x=lambda t: float(np.sin(t)), xdot=lambda t: float(np.cos(t)))
+    x, xd, xdd = traj.stack(pos, traj.Reference(x=lambda t: np.sin(t), xdot=np.cos)).sample(np.linspace(0, 1, 5))
+    assert x.shape == (5, 3) and xdd is None
+    xa, _, _ = angle.sample(np.linspace(0, 1, 5))
+    assert np.allclose(xa[:, 0], np.sin(np.linspace(0, 1, 5)))
+
+
+def test_reference_components_must_agree():
+    bad = traj.Reference(x=lambda t: np.zeros(np.shape(t) + (2,)), xdot=lambda t: np.zeros(np.shape(t) + (3,)))
+    with pytest.raises(ValueError, match="xdot gives 3 components but x gives 2"):
+        bad.sample(np.linspace(0, 1, 3))
+    with pytest.raises(ValueError, match="duration T > 0"):
+        traj.sinusoidal(1.0, 0.0)
