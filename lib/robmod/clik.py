@@ -31,7 +31,7 @@ import numpy as np
 from . import differential as dk
 from . import orientation as ori
 from ._checks import choice
-from .errors import KinematicSingularityWarning, RepresentationSingularityWarning, SingularityError
+from .errors import KinematicSingularityWarning, SingularityError
 
 SCHEMES = ("open_loop", "inverse", "pseudo_inverse", "transpose", "second_order", "dls")
 ORIENTATION_ERRORS = ("euler_zyz", "angle_axis", "quaternion")
@@ -44,12 +44,11 @@ def _wrap(a):
 
 
 def _nearest_zyz(R, phi_ref):
-    """The ZYZ angles of R (either branch, any 2π shift) nearest to ``phi_ref``: a continuous φ_e(t)."""
-    with warnings.catch_warnings():
-        warnings.simplefilter("ignore", RepresentationSingularityWarning)
-        cands = np.stack([ori.rot_to_euler_zyz(R, b) for b in ("positive", "negative")])
+    """The ZYZ angles of R (either branch, any 2π shift) nearest to ``phi_ref``: a continuous φ_e(t), batched."""
+    cands = np.stack([ori.zyz_unchecked(R, b)[0] for b in ("positive", "negative")])
     cands = phi_ref + _wrap(cands - phi_ref)
-    return cands[np.argmin(np.abs(cands - phi_ref).sum(axis=1))]
+    pick = np.argmin(np.abs(cands - phi_ref).sum(axis=-1), axis=0)
+    return np.take_along_axis(cands, np.asarray(pick)[None, ..., None], axis=0)[0]
 
 
 class _Task:
@@ -65,9 +64,20 @@ class _Task:
         self.position = [i for i, r in enumerate(self.rows) if r < 3]
         self.orientation = [i for i, r in enumerate(self.rows) if r >= 3]
 
+    def prepare(self, xd, xdot):
+        """Per-grid quantities of the reference, computed once: R_d, ω_d and Q_d (sign-continuous) for a pose."""
+        if self.orientation_error in ("angle_axis", "quaternion"):
+            self.Rd = ori.euler_zyz_to_rot(xd[:, 3:])
+            self.wd = np.einsum("kij,kj->ki", dk.T_euler(xd[:, 3:]), xdot[:, 3:])
+            Qd = ori.quat_unchecked(self.Rd)
+            flip = np.cumprod(np.where(np.sum(Qd[1:] * Qd[:-1], axis=1) < 0, -1.0, 1.0))
+            self.Qd = Qd * np.r_[1.0, flip][:, None]
+
     def measure(self, T, xd):
         """x_e: the task coordinates of T (angles continuous with the desired ones)."""
         if self.pose:
+            if self.orientation_error != "euler_zyz":  # φ_e is only recorded: filled in after the run
+                return np.concatenate([T[:3, 3], xd[3:]])
             return np.concatenate([T[:3, 3], _nearest_zyz(T[:3, :3], xd[3:])])
         if self.angle is None:
             return T[self.rows_T, 3]
@@ -76,16 +86,15 @@ class _Task:
         x[self.angle] = ref + (yaw - ref + math.pi) % (2 * math.pi) - math.pi
         return x
 
-    def errors(self, T, J, x, xd, xdot_d, K, feedback):
-        """(e, the Jacobian the scheme inverts, the command u with q̇ = J⁻¹ u) at one step."""
+    def errors(self, k, T, J, x, xd, xdot_d, K, feedback):
+        """(e, the Jacobian the scheme inverts, the command u with q̇ = J⁻¹ u) at step k."""
         e = xd - x
         if not self.pose or self.orientation_error == "euler_zyz":
             Jt = J[self.rows]
             if self.pose:
                 Jt = np.linalg.solve(dk.T_A(x[3:]), J)  # J_A = T_A⁻¹(φ_e) J
             return e, Jt, xdot_d + (K @ e if feedback else 0.0)
-        Rd, Re = ori.euler_zyz_to_rot(xd[3:]), T[:3, :3]
-        wd = dk.T_euler(xd[3:]) @ xdot_d[3:]
+        Rd, Re, wd = self.Rd[k], T[:3, :3], self.wd[k]
         if self.orientation_error == "angle_axis":
             eo = 0.5 * sum(np.cross(Re[:, k], Rd[:, k]) for k in range(3))
             L = -0.5 * sum(ori.skew(Rd[:, k]) @ ori.skew(Re[:, k]) for k in range(3))
@@ -93,7 +102,7 @@ class _Task:
             Ke = K @ e if feedback else np.zeros(6)
             u = np.r_[xdot_d[:3] + Ke[:3], np.linalg.solve(L, L.T @ wd + Ke[3:])]
         else:  # unit quaternion: e_O = η_e ε_d − η_d ε_e − S(ε_d) ε_e
-            Qd, Qe = ori.rot_to_quat(Rd), ori.rot_to_quat(Re)
+            Qd, Qe = self.Qd[k], ori.quat_unchecked(Re)
             Qe = Qe if Qd @ Qe >= 0 else -Qe
             eo = Qe[0] * Qd[1:] - Qd[0] * Qe[1:] - np.cross(Qd[1:], Qe[1:])
             e = np.r_[e[:3], eo]
@@ -247,18 +256,20 @@ def simulate(arm, ref, q0, scheme="inverse", task=None, K=None, T=4.0, dt=1e-3, 
     if scheme == "second_order" and xddot_all is None:
         raise ValueError("scheme 'second_order' needs the reference's xddot")
     kin = _kinematics(arm, fast)
+    tk.prepare(xd_all, xdot_all)
     Q, QD = np.empty((N + 1, n)), np.empty((N + 1, n))
     X, E = np.empty((N + 1, m)), np.empty((N + 1, m))
+    Rs = np.empty((N + 1, 3, 3)) if tk.pose else None
     qd = np.zeros(n)
     feedback = scheme != "open_loop"
     if scheme == "second_order":  # start on the path's velocity: q̇_0 = J_A⁻¹(q_0) ẋ_d(0)
         Te, J = kin(q)
-        JA = tk.errors(Te, J, tk.measure(Te, xd_all[0]), xd_all[0], xdot_all[0], K, False)[1]
+        JA = tk.errors(0, Te, J, tk.measure(Te, xd_all[0]), xd_all[0], xdot_all[0], K, False)[1]
         qd = _inverse(JA, 0.0, q, arm, "J_A") @ xdot_all[0]
     for k in range(N + 1):
         Te, J = kin(q)
         x = tk.measure(Te, xd_all[k])
-        e, JA, u = tk.errors(Te, J, x, xd_all[k], xdot_all[k], K, feedback)
+        e, JA, u = tk.errors(k, Te, J, x, xd_all[k], xdot_all[k], K, feedback)
         if scheme == "transpose":
             qd = JA.T @ (K @ e)
         elif scheme == "dls":
@@ -266,8 +277,8 @@ def simulate(arm, ref, q0, scheme="inverse", task=None, K=None, T=4.0, dt=1e-3, 
         elif scheme == "second_order":
             JAinv = _inverse(JA, t[k], q, arm, "J_A")
             h = 1e-6
-            Jp = tk.errors(*kin(q + h * qd), x, xd_all[k], xdot_all[k], K, False)[1]
-            Jm = tk.errors(*kin(q - h * qd), x, xd_all[k], xdot_all[k], K, False)[1]
+            Jp = tk.errors(k, *kin(q + h * qd), x, xd_all[k], xdot_all[k], K, False)[1]
+            Jm = tk.errors(k, *kin(q - h * qd), x, xd_all[k], xdot_all[k], K, False)[1]
             Jdot_qd = (Jp - Jm) @ qd / (2 * h)
             edot = xdot_all[k] - JA @ qd
             qdd = JAinv @ (xddot_all[k] + KD @ edot + K @ e - Jdot_qd)
@@ -280,9 +291,13 @@ def simulate(arm, ref, q0, scheme="inverse", task=None, K=None, T=4.0, dt=1e-3, 
                 g = secondary.gradient(q)
                 qd = qd + k0 * (g - Jp @ (JA @ g))
         Q[k], QD[k], X[k], E[k] = q, qd, x, e
+        if tk.pose:
+            Rs[k] = Te[:3, :3]
         if k < N:
             q = q + qd * dt
             if scheme == "second_order":
                 qd = qd + qdd * dt
+    if tk.pose and tk.orientation_error != "euler_zyz":
+        X[:, 3:] = _nearest_zyz(Rs, xd_all[:, 3:])
     w = secondary.value(Q) if secondary is not None else None
     return Result(t, Q, QD, X, xd_all, E, scheme, task, tk.orientation_error, w, tk.position, tk.orientation)

@@ -131,6 +131,17 @@ def rot_to_euler_zyz(R, branch="positive"):
     """
     R = rotations(R)
     choice(branch, _BRANCHES, "branch")
+    phi, singular = zyz_unchecked(R, branch)
+    _warn_singular(singular, "ZYZ Euler angles at a representation singularity (sin ϑ = 0): only φ ± ψ "
+                   "is determined; returning φ = 0")
+    return phi
+
+
+def zyz_unchecked(R, branch="positive"):
+    """The computation of :func:`rot_to_euler_zyz` without input checks or warnings: (angles, singular mask).
+
+    For inner loops that already know R is a rotation (a CLIK step); everything else uses rot_to_euler_zyz.
+    """
     r = lambda i, j: R[..., i - 1, j - 1]  # noqa: E731 — the book's r_ij
     s = np.hypot(r(1, 3), r(2, 3))
     theta = np.arctan2(s, r(3, 3))
@@ -139,12 +150,10 @@ def rot_to_euler_zyz(R, branch="positive"):
     plus = np.arctan2(r(2, 1) - r(1, 2), r(1, 1) + r(2, 2))  # φ + ψ: (1 + cos ϑ) factor
     minus = np.arctan2(-(r(2, 1) + r(1, 2)), r(2, 2) - r(1, 1))  # φ − ψ: (1 − cos ϑ) factor
     psi = np.where(r(3, 3) >= 0, plus - phi, phi - minus)
-    _warn_singular(singular, "ZYZ Euler angles at a representation singularity (sin ϑ = 0): only φ ± ψ "
-                   "is determined; returning φ = 0")
     if branch == "negative":
         shift = np.where(singular, 0.0, np.pi)
         phi, theta, psi = phi + shift, 0.0 - theta, psi + shift
-    return np.stack([_wrap(phi), theta, _wrap(psi)], axis=-1)
+    return np.stack([_wrap(phi), theta, _wrap(psi)], axis=-1), singular
 
 
 def rpy_to_rot(phi):
@@ -266,7 +275,11 @@ def rot_to_quat(R):
     >>> rot_to_quat(rotx(np.pi)).round(6)
     array([0., 1., 0., 0.])
     """
-    R = rotations(R)
+    return quat_unchecked(rotations(R))
+
+
+def quat_unchecked(R):
+    """The computation of :func:`rot_to_quat` without input checks, for inner loops that know R is a rotation."""
     r = lambda i, j: R[..., i - 1, j - 1]  # noqa: E731 — the book's r_ij
     tr = r(1, 1) + r(2, 2) + r(3, 3)
     squares = np.stack([1 + tr, 1 + 2 * r(1, 1) - tr, 1 + 2 * r(2, 2) - tr, 1 + 2 * r(3, 3) - tr], -1)
