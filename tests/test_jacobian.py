@@ -7,30 +7,17 @@ from hypothesis import given
 from strategies import configurations
 
 from robmod import orientation as ori
+from robmod import differential as dk
 from robmod import robots, symbolic
 
 ARMS = {name: robots.load(name) for name in robots.names()}
-
-
-def finite_difference_jacobian(arm, q, h=1e-6):
-    """[∂p/∂q; ω from Ṙ Rᵀ] by central differences: an independent computation of J."""
-    J = np.zeros((6, arm.n))
-    R = arm.fkine(q)[:3, :3]
-    for k in range(arm.n):
-        dq = np.zeros(arm.n)
-        dq[k] = h
-        Tp, Tm = arm.fkine(q + dq), arm.fkine(q - dq)
-        J[:3, k] = (Tp[:3, 3] - Tm[:3, 3]) / (2 * h)
-        J[3:, k] = ori.unskew(0.5 * ((Tp[:3, :3] - Tm[:3, :3]) / (2 * h) @ R.T
-                                     - ((Tp[:3, :3] - Tm[:3, :3]) / (2 * h) @ R.T).T))
-    return J
 
 
 @pytest.mark.parametrize("name", sorted(ARMS))
 def test_jacobian_matches_finite_differences(name):
     arm = ARMS[name]
     for q in arm.random_q(10, seed=11):
-        assert np.allclose(arm.jacobian(q), finite_difference_jacobian(arm, q), atol=1e-8)
+        assert np.allclose(arm.jacobian(q), dk.numerical_jacobian(arm, q), atol=1e-8)
 
 
 @pytest.mark.parametrize("name", ["anthropomorphic", "puma560", "stanford"])
@@ -39,7 +26,7 @@ def test_jacobian_near_singular_configurations(name):
     arm = ARMS[name]
     for q in arm.random_q(5, seed=3):
         q[2 if name != "stanford" else 4] = 1e-9  # elbow (wrist for Stanford) at the singularity
-        assert np.allclose(arm.jacobian(q), finite_difference_jacobian(arm, q), atol=1e-8)
+        assert np.allclose(arm.jacobian(q), dk.numerical_jacobian(arm, q), atol=1e-8)
 
 
 @pytest.mark.parametrize("name", sorted(ARMS))

@@ -80,3 +80,13 @@ def test_latex_prints_vartheta_and_base_tool_are_public():
     assert symbolic.equal(T * symbolic.tool(arm), symbolic.fkine(arm))
     assert symbolic.base(arm) == sp.eye(4)
     assert symbolic.tool(arm)[:3, :3] == sp.Matrix([[0, 0, 1], [0, -1, 0], [1, 0, 0]])
+
+
+def test_sympy_elementary_rotations_and_skew_match_the_numeric_ones():
+    from robmod import orientation as ori
+
+    for sym, num in ((symbolic.rotx, ori.rotx), (symbolic.roty, ori.roty), (symbolic.rotz, ori.rotz)):
+        assert np.allclose(np.array(sym(0.7), dtype=float), num(0.7))
+    w = sp.Matrix(sp.symbols("w_x w_y w_z"))
+    p = sp.Matrix(sp.symbols("p_x p_y p_z"))
+    assert sp.expand(symbolic.skew(w) * p - w.cross(p)) == sp.zeros(3, 1)

@@ -43,6 +43,20 @@ def task_jacobian(J, task):
     return J[..., list(TASKS[task]), :]
 
 
+def numerical_jacobian(arm, q, h=1e-6):
+    """J(q) by central differences of fkine: ∂p_e/∂q_i, and ω from Ṙ Rᵀ = S(ω) — an independent check of J."""
+    q = arm.check_q(q)
+    if q.ndim != 1:
+        raise ValueError(f"numerical_jacobian takes one configuration; got q of shape {q.shape}")
+    R = arm.fkine(q)[:3, :3]
+    cols = []
+    for dq in h * np.eye(arm.n):
+        Tp, Tm = arm.fkine(q + dq), arm.fkine(q - dq)
+        S = (Tp[:3, :3] - Tm[:3, :3]) / (2 * h) @ R.T
+        cols.append(np.r_[(Tp[:3, 3] - Tm[:3, 3]) / (2 * h), ori.unskew(0.5 * (S - S.T))])
+    return np.column_stack(cols)
+
+
 def T_euler(phi, representation="zyz"):
     """T(φ) with ω = T(φ) φ̇, eq. (3.64): ZYZ [[0, −sφ, cφ sϑ], [0, cφ, sφ sϑ], [1, 0, cϑ]], or RPY."""
     choice(representation, _REPRESENTATIONS, "representation")

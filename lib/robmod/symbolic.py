@@ -77,6 +77,27 @@ def tool(arm):
     return _transform("tool", arm)
 
 
+def rotx(a):
+    """R_x(a) in sympy, eq. (2.8)."""
+    return sp.Matrix([[1, 0, 0], [0, sp.cos(a), -sp.sin(a)], [0, sp.sin(a), sp.cos(a)]])
+
+
+def roty(a):
+    """R_y(a) in sympy, eq. (2.7)."""
+    return sp.Matrix([[sp.cos(a), 0, sp.sin(a)], [0, 1, 0], [-sp.sin(a), 0, sp.cos(a)]])
+
+
+def rotz(a):
+    """R_z(a) in sympy, eq. (2.6)."""
+    return sp.Matrix([[sp.cos(a), -sp.sin(a), 0], [sp.sin(a), sp.cos(a), 0], [0, 0, 1]])
+
+
+def skew(w):
+    """S(ω) in sympy, eq. (3.9): S(ω) p = ω × p."""
+    w = sp.Matrix(w)
+    return sp.Matrix([[0, -w[2], w[1]], [w[2], 0, -w[0]], [-w[1], w[0], 0]])
+
+
 def dh_matrix(a, alpha, d, theta):
     """A_i^{i-1} = Rot_z(ϑ) Trans_z(d) Trans_x(a) Rot_x(α), eq. (2.52), for sympy (or numeric) entries."""
     ct, st, ca, sa = sp.cos(theta), sp.sin(theta), sp.cos(alpha), sp.sin(alpha)
@@ -216,4 +237,5 @@ def numeric(expr, arm, q):
 
 
 __all__ = ["base", "compact", "compile_kinematics", "dh_matrices", "dh_matrix", "equal", "fkine", "frames",
-           "from_compact", "jacobian", "joint_symbols", "latex", "numeric", "parameter_symbols", "simplify", "tool"]
+           "from_compact", "jacobian", "joint_symbols", "latex", "numeric", "parameter_symbols", "rotx", "roty", "rotz",
+           "simplify", "skew", "tool"]
