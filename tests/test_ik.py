@@ -19,10 +19,6 @@ def yaw(T):
     return np.arctan2(T[..., 1, 0], T[..., 0, 0])
 
 
-def same_angles(a, b, tol=1e-7):
-    return np.abs(np.angle(np.exp(1j * (np.asarray(a) - np.asarray(b))))).max() < tol
-
-
 # robot: (solver taking (arm, T) and returning Solutions, the part of the pose that is the target, count)
 CASES = {
     "two_link_planar": (lambda arm, T: ik.two_link_planar(arm, T[:2, 3]), lambda T: T[..., :2, 3], 2),
@@ -48,9 +44,8 @@ def test_fk_of_every_solution_is_the_target_and_the_original_q_is_found(name, da
         sols = solve(arm, T)
     assert sols.shape == (count, arm.n) and len(sols.labels) == count
     assert np.allclose(target(arm.fkine(sols.q)), target(T), atol=1e-9)
-    revolute = np.array([link.revolute for link in arm.links])
-    found = [same_angles(s[revolute], q[revolute], 1e-6) and np.allclose(s[~revolute], q[~revolute]) for s in sols]
-    assert any(found) or dk.singularities(arm, q)  # at a singularity the original q is one of infinitely many
+    found = ik.equivalent(arm, sols.q, q, tol=1e-6)
+    assert found.any() or dk.singularities(arm, q)  # at a singularity the original q is one of infinitely many
 
 
 def test_a_generic_anthropomorphic_target_has_four_distinct_labelled_solutions():
@@ -140,3 +135,22 @@ def test_solutions_behave_like_an_array():
     sols = ik.two_link_planar(ARMS["two_link_planar"], [1.0, 1.0])
     assert np.asarray(sols).shape == (2, 2) and len(list(sols)) == 2 and np.allclose(sols[1], sols.q[1])
     assert "elbow down" in repr(sols)
+
+
+def test_messages_name_the_arm_lengths_and_warnings_point_at_the_caller():
+    with pytest.raises(ValueError, match=r"distance from the shoulder is 1\.414 > a2 \+ a3 = 1"):
+        ik.anthropomorphic(ARMS["anthropomorphic"], [1.0, 1.0, 0.0])
+    with pytest.raises(ValueError, match=r"a2 \+ d4 = 1"):
+        ik.anthropomorphic_spherical_wrist(ARMS["anthropomorphic_spherical_wrist"],
+                                           np.r_[np.c_[np.eye(3), [1.5, 0.0, 0.0]], [[0, 0, 0, 1]]])
+    with pytest.warns(KinematicSingularityWarning) as record:
+        ik.anthropomorphic(ARMS["anthropomorphic"], [1.0, 0.0, 0.0])  # stretched: on the boundary
+    assert record[0].filename == __file__
+
+
+def test_equivalent_postures():
+    arm = ARMS["stanford"]
+    q = np.array([0.1, 0.2, 0.5, 0.3, 0.4, 0.5])
+    assert ik.equivalent(arm, q, q + [2 * np.pi, -2 * np.pi, 0, 0, 4 * np.pi, 0])
+    assert not ik.equivalent(arm, q, q + [0, 0, 2 * np.pi, 0, 0, 0])  # the prismatic joint is not periodic
+    assert ik.equivalent(arm, np.stack([q, q + 1]), q).tolist() == [True, False]

@@ -72,3 +72,13 @@ def test_rotation_explorer_shows_every_representation():
 def test_frame_labels_follow_the_joint_numbering():
     ax = plot.arm(robots.load("spherical_wrist"), [0.1, 0.2, 0.3])
     assert [t.get_text() for t in ax.texts] == ["3", "4", "5", "6"]
+
+
+def test_solutions_overlay_one_line_per_solution():
+    from robmod import ik
+
+    sols = ik.anthropomorphic(robots.load("anthropomorphic"), [0.5, 0.3, 0.4])
+    ax = plot.solutions(robots.load("anthropomorphic"), sols, z_axes=(2,))
+    assert [t.get_text() for t in ax.get_legend().get_texts()] == list(sols.labels)
+    widths = [line.get_linewidth() for line in ax.get_lines()]
+    assert widths == sorted(widths, reverse=True)

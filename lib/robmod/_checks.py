@@ -1,6 +1,12 @@
-"""Input checks shared by every module: each names what was expected and what came."""
+"""Input checks shared by every module: each names what was expected and what came; and robmod's warnings."""
+
+import sys
+import warnings
+from pathlib import Path
 
 import numpy as np
+
+_PACKAGE = str(Path(__file__).resolve().parent)
 
 ROTATION_TOL = 1e-6
 
@@ -51,3 +57,11 @@ def choice(value, options, name):
         listed = ", ".join(repr(o) for o in options)
         raise ValueError(f"{name} must be one of {listed}; got {value!r}")
     return value
+
+
+def warn(message, category):
+    """Issue a warning attributed to the first caller outside robmod (the notebook cell or script line)."""
+    level, frame = 2, sys._getframe(1)
+    while frame is not None and str(Path(frame.f_code.co_filename).resolve()).startswith(_PACKAGE):
+        level, frame = level + 1, frame.f_back
+    warnings.warn(message, category, stacklevel=level)

@@ -23,14 +23,13 @@ orientation error (``orientation_error=``) is by ZYZ Euler angles, by angle/axis
 """
 
 import math
-import warnings
 from dataclasses import dataclass, field
 
 import numpy as np
 
 from . import differential as dk
 from . import orientation as ori
-from ._checks import choice
+from ._checks import choice, warn
 from .errors import KinematicSingularityWarning, SingularityError
 
 SCHEMES = ("open_loop", "inverse", "pseudo_inverse", "transpose", "second_order", "dls")
@@ -203,8 +202,8 @@ def _inverse(G, t, q, arm, what):
         except np.linalg.LinAlgError:
             cond = math.inf
     if 1.0 / NEAR_SINGULAR_TOL < cond < 1.0 / SINGULAR_TOL:
-        warnings.warn(f"{what} is close to a singularity at t = {t:.4f} s (condition number {cond:.2g}): the joint "
-                      "velocities are large; consider scheme='dls'", KinematicSingularityWarning, stacklevel=3)
+        warn(f"{what} is close to a singularity at t = {t:.4f} s (condition number {cond:.2g}): the joint "
+                      "velocities are large; consider scheme='dls'", KinematicSingularityWarning)
     if not cond < 1.0 / SINGULAR_TOL:
         kinds = dk.singularities(arm, q, tol=1e-6) if arm.spec else []
         named = f" ({', '.join(kinds)} singularity)" if kinds else ""

@@ -16,7 +16,7 @@ import warnings
 import numpy as np
 
 from . import orientation as ori
-from ._checks import choice, vectors
+from ._checks import choice, vectors, warn
 from .errors import KinematicSingularityWarning, RepresentationSingularityWarning, SingularityError
 from .robots import evaluate
 
@@ -108,8 +108,8 @@ def analytical_jacobian(arm, q, representation="zyz", branch="positive", warn_be
                                f"{np.round(q[i], 6).tolist()}: {what} = 0 makes T(φ) singular (representation "
                                f"singularity); use the geometric Jacobian or another representation")
     if np.any(det < warn_below):
-        warnings.warn(f"near a representation singularity ({what} = {float(np.min(det)):.2g}): J_A has entries "
-                      f"of order 1/{what}", RepresentationSingularityWarning, stacklevel=2)
+        warn(f"near a representation singularity ({what} = {float(np.min(det)):.2g}): J_A has entries "
+                      f"of order 1/{what}", RepresentationSingularityWarning)
     return np.linalg.solve(T_A(phi, representation), arm.jacobian(q))
 
 
@@ -157,8 +157,8 @@ def _check_full_rank(J, what):
         raise SingularityError(f"{what} does not exist: J is rank-deficient (σ_min = {float(np.min(s[..., -1])):.2g})"
                                "; the configuration is singular — use dls(J, k) to pass through it")
     if np.any(s[..., -1] < 1e-6 * np.maximum(s[..., 0], 1.0)):
-        warnings.warn(f"J is close to singular (σ_min = {float(np.min(s[..., -1])):.2g}): {what} has huge entries",
-                      KinematicSingularityWarning, stacklevel=3)
+        smallest = float(np.min(s[..., -1]))
+        warn(f"J is close to singular (σ_min = {smallest:.2g}): {what} has huge entries", KinematicSingularityWarning)
 
 
 def inverse(J):

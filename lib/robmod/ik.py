@@ -20,7 +20,7 @@ import numpy as np
 
 from . import orientation as ori
 from . import transforms
-from ._checks import rotations, vectors
+from ._checks import rotations, vectors, warn
 from .errors import KinematicSingularityWarning, RepresentationSingularityWarning
 
 BOUNDARY_TOL = 1e-9  # |cos| beyond 1 by less than this is the workspace boundary, not out of reach
@@ -55,6 +55,14 @@ class Solutions:
         rows = [f"{label:<{width}}  {np.array2string(q, precision=4, suppress_small=True)}"
                 for label, q in zip(self.labels, self.q, strict=True)]
         return f"Solutions ({len(self.q)}):\n" + "\n".join(rows)
+
+
+def equivalent(arm, q1, q2, tol=1e-9):
+    """True where two configurations are the same posture: revolute joints equal modulo 2π, prismatic equal."""
+    q1, q2 = arm.check_q(q1, "q1"), arm.check_q(q2, "q2")
+    revolute = np.array([link.revolute for link in arm.links])
+    d = np.where(revolute, np.abs(_wrap(q1 - q2)), np.abs(q1 - q2))
+    return np.all(d <= tol, axis=-1)
 
 
 def _wrap(a):
@@ -122,21 +130,23 @@ def _in_base(arm, p):
     return transforms.apply(transforms.inverse(arm.base), p)
 
 
-def _two_r(x, y, a1, a2, what):
+def _two_r(x, y, a1, a2, what, names=("a1", "a2")):
     """Both solutions (ϑ1, ϑ2) of the two-link planar arm reaching (x, y), eq. (2.83)–(2.86): rows s2 ≥ 0, s2 ≤ 0."""
     r2 = x * x + y * y
     c2 = (r2 - a1 * a1 - a2 * a2) / (2 * a1 * a2)
     if abs(c2) > 1 + BOUNDARY_TOL:
         r = np.sqrt(r2)
-        why = f"{r:.4g} > a1 + a2 = {a1 + a2:.4g}" if c2 > 0 else f"{r:.4g} < |a1 − a2| = {abs(a1 - a2):.4g}"
-        raise ValueError(f"{what} is out of reach (outside the workspace): its distance from the first joint is {why}")
+        n1, n2 = names
+        why = (f"{r:.4g} > {n1} + {n2} = {a1 + a2:.4g}" if c2 > 0
+               else f"{r:.4g} < |{n1} − {n2}| = {abs(a1 - a2):.4g}")
+        raise ValueError(f"{what} is out of reach (outside the workspace): its distance from the shoulder is {why}")
     c2 = np.clip(c2, -1.0, 1.0)
     if abs(abs(c2) - 1) < BOUNDARY_TOL:
-        warnings.warn(f"{what} is on the workspace boundary (s2 = 0, an elbow singularity): the elbow-up and "
-                      "elbow-down solutions coincide", KinematicSingularityWarning, stacklevel=3)
+        warn(f"{what} is on the workspace boundary (s2 = 0, an elbow singularity): the elbow-up and "
+                      "elbow-down solutions coincide", KinematicSingularityWarning)
     if r2 < 1e-24:
-        warnings.warn(f"{what} is on the first joint axis: ϑ1 is arbitrary (returning the solution with "
-                      "ϑ1 from atan2(0, 0) = 0)", KinematicSingularityWarning, stacklevel=3)
+        warn(f"{what} is on the first joint axis: ϑ1 is arbitrary (returning the solution with "
+                      "ϑ1 from atan2(0, 0) = 0)", KinematicSingularityWarning)
     rows = []
     for s2 in (np.sqrt(1 - c2 * c2), -np.sqrt(1 - c2 * c2)):
         t1 = np.arctan2((a1 + a2 * c2) * y - a2 * s2 * x, (a1 + a2 * c2) * x + a2 * s2 * y)
@@ -181,17 +191,17 @@ def three_link_planar(arm, x, limits=False):
     return _solutions(arm, rows, _ELBOW, limits)
 
 
-def _spatial_elbow(p_wrist, a2, a3, what):
+def _spatial_elbow(p_wrist, a2, a3, what, names=("a2", "a3")):
     """The four (ϑ1, ϑ2, ϑ3) of the anthropomorphic arm's position problem, eq. (2.96)–(2.105), with labels."""
     px, py, pz = p_wrist
     rho = np.hypot(px, py)
     if rho < 1e-12:
-        warnings.warn(f"{what} lies on the z0 axis (shoulder singularity): ϑ1 is arbitrary, returning "
-                      "ϑ1 = 0 and π", KinematicSingularityWarning, stacklevel=3)
+        warn(f"{what} lies on the z0 axis (shoulder singularity): ϑ1 is arbitrary, returning "
+                      "ϑ1 = 0 and π", KinematicSingularityWarning)
     base_angle = np.arctan2(py, px)
     rows, labels = [], []
     for shoulder, t1, r in (("shoulder right", base_angle, rho), ("shoulder left", base_angle + np.pi, -rho)):
-        for t2, t3 in _two_r(r, pz, a2, a3, what):
+        for t2, t3 in _two_r(r, pz, a2, a3, what, names):
             elbow_up = (np.sin(t3) < 0) == (r >= 0)  # the elbow above the shoulder–wrist line
             rows.append((t1, t2, t3))
             labels.append(f"{shoulder}, elbow {'up' if elbow_up else 'down'}")
@@ -212,8 +222,8 @@ def _wrist(R36, what):
         warnings.simplefilter("ignore", RepresentationSingularityWarning)
         rows = [ori.rot_to_euler_zyz(R36, branch) for branch in ("positive", "negative")]
     if np.hypot(R36[0, 2], R36[1, 2]) < ori.SINGULAR_TOL:
-        warnings.warn(f"{what}: ϑ5 = 0 or π (wrist singularity, z3 ∥ z5): only ϑ4 ± ϑ6 is determined; "
-                      "returning ϑ4 = 0", KinematicSingularityWarning, stacklevel=3)
+        warn(f"{what}: ϑ5 = 0 or π (wrist singularity, z3 ∥ z5): only ϑ4 ± ϑ6 is determined; "
+                      "returning ϑ4 = 0", KinematicSingularityWarning)
     return np.array(rows), ["wrist ϑ5 > 0", "wrist ϑ5 < 0"]
 
 
@@ -238,7 +248,7 @@ def anthropomorphic_spherical_wrist(arm, T, limits=False):
     T0 = transforms.inverse(arm.base) @ T @ transforms.inverse(arm.tool)
     a2, d4, d6 = arm.links[1].a, arm.links[3].d, arm.links[5].d
     pw = T0[:3, 3] - d6 * T0[:3, 2]
-    arm_rows, arm_labels = _spatial_elbow(pw, a2, d4, f"the wrist point p_W = {np.round(pw, 4).tolist()}")
+    arm_rows, arm_labels = _spatial_elbow(pw, a2, d4, f"the wrist point p_W = {np.round(pw, 4).tolist()}", ("a2", "d4"))
     arm_rows[:, 2] += np.pi / 2  # d4 along z3 acts as a link a3 = d4 turned by π/2
     rows, labels = [], []
     for q123, label in zip(arm_rows, arm_labels, strict=True):

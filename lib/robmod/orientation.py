@@ -9,11 +9,10 @@ At a representation singularity a conversion returns one valid solution and warn
 """
 
 import functools
-import warnings
 
 import numpy as np
 
-from ._checks import ROTATION_TOL, choice, matrices, rotation_defect, rotations, vectors
+from ._checks import ROTATION_TOL, choice, matrices, rotation_defect, rotations, vectors, warn
 from .errors import RepresentationSingularityWarning
 
 #: |sin ϑ| (ZYZ, angle/axis) or |cos ϑ| (RPY) below which a conversion is treated as singular.
@@ -111,7 +110,7 @@ def _wrap(angle):
 
 def _warn_singular(mask, what):
     if np.any(mask):
-        warnings.warn(what, RepresentationSingularityWarning, stacklevel=3)
+        warn(what, RepresentationSingularityWarning)
 
 
 def euler_zyz_to_rot(phi):

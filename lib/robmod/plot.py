@@ -75,7 +75,7 @@ def _set_cube(ax, center, half, unit=" [m]"):
     ax.set_zlabel("z" + unit)
 
 
-def arm(robot, q, ax=None, frames=True, color=LINK_COLOR, label=None, alpha=1.0, limits=True):
+def arm(robot, q, ax=None, frames=True, color=LINK_COLOR, label=None, alpha=1.0, limits=True, lw=4):
     """Draw ``robot`` at configuration ``q``: links, joints, base and end-effector, with frames 0 … n, e.
 
     A planar arm is drawn in the x–y plane, any other in 3-D. ``limits`` fixes the view to the arm's reach,
@@ -90,12 +90,12 @@ def arm(robot, q, ax=None, frames=True, color=LINK_COLOR, label=None, alpha=1.0,
     T = robot.fkine_all(q)
     reach = _reach(robot)
     if _is_3d(ax):
-        ax.plot(*pts.T, "-o", color=color, lw=4, ms=6, mfc="white", alpha=alpha, label=label)
+        ax.plot(*pts.T, "-o", color=color, lw=lw, ms=6, mfc="white", alpha=alpha, label=label)
         ax.scatter(*pts[-1], color="tab:orange", s=30, zorder=5)
         if limits:
             _set_cube(ax, robot.base[:3, 3] + [0, 0, 0.25 * reach], 0.75 * reach)
     else:
-        ax.plot(pts[:, 0], pts[:, 1], "-o", color=color, lw=4, ms=7, mfc="white", alpha=alpha, label=label)
+        ax.plot(pts[:, 0], pts[:, 1], "-o", color=color, lw=lw, ms=7, mfc="white", alpha=alpha, label=label)
         ax.plot(*pts[0, :2], marker="s", color="k", ms=10)
         ax.plot(*pts[-1, :2], marker="o", color="tab:orange", ms=6)
         if limits:
@@ -109,6 +109,24 @@ def arm(robot, q, ax=None, frames=True, color=LINK_COLOR, label=None, alpha=1.0,
             frame(T[i], ax, scale=scale, label=str(i + robot.first_joint - 1), alpha=0.8 * alpha)
         if not np.allclose(robot.tool, np.eye(4)):
             frame(T[-1] @ robot.tool, ax, scale=scale, label="e", alpha=0.8 * alpha)
+    return ax
+
+
+def solutions(robot, sols, ax=None, z_axes=(), scale=0.25):
+    """All the IK solutions of one target on one figure: one colour and legend entry each (book Fig. 2.27).
+
+    Each is drawn thinner than the one before, so coinciding links show as stripes; ``z_axes`` lists frames
+    i whose axis z_i (the axis of joint i+1) is drawn as an arrow in the solution's colour.
+    """
+    ax = axes(2 if robot.planar else 3, ax)
+    if _is_3d(ax):
+        ax.computed_zorder = False  # keep the drawing order
+    for k, (q, label) in enumerate(zip(sols.q, sols.labels, strict=True)):
+        arm(robot, q, ax=ax, frames=False, color=f"C{k}", label=label, lw=10 - 8 * k / len(sols))
+        for T in robot.fkine_all(q)[list(z_axes)]:
+            if _is_3d(ax):
+                ax.quiver(*T[:3, 3], *(scale * T[:3, 2]), color=f"C{k}", lw=2)
+    ax.legend(fontsize=8, loc="upper left")
     return ax
 
 
