@@ -102,7 +102,7 @@ def read(name):
             raise ValueError(f"{path.name}: missing field {field!r}")
     if not isinstance(spec["links"], list) or not spec["links"]:
         raise ValueError(f"{path.name}: 'links' must be a non-empty array of tables ([[links]])")
-    spec["file"] = path.name
+    spec["file"], spec["path"] = path.name, str(path)
     spec.setdefault("parameters", {})
     return spec
 
