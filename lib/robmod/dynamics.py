@@ -69,21 +69,22 @@ def physical(arm):
             if key not in link:
                 raise ValueError(f"{where}: missing field {key!r}")
         com = np.array([_value(x, names, f"{where}, com") for x in link["com"]])
-        I = np.array([[_value(x, names, f"{where}, inertia") for x in row] for row in link["inertia"]])
-        if com.shape != (3,) or I.shape != (3, 3):
-            raise ValueError(f"{where}: com must have 3 entries and inertia be 3×3; got {com.shape}, {I.shape}")
-        if not np.allclose(I, I.T):
-            raise ValueError(f"{where}: the inertia tensor must be symmetric; got {I.tolist()}")
-        if np.min(np.linalg.eigvalsh(I)) < -1e-12:
+        inertia = np.array([[_value(x, names, f"{where}, inertia") for x in row] for row in link["inertia"]])
+        if com.shape != (3,) or inertia.shape != (3, 3):
+            raise ValueError(f"{where}: com must have 3 entries and inertia be 3×3; got {com.shape}, {inertia.shape}")
+        if not np.allclose(inertia, inertia.T):
+            raise ValueError(f"{where}: the inertia tensor must be symmetric; got {inertia.tolist()}")
+        if np.min(np.linalg.eigvalsh(inertia)) < -1e-12:
             raise ValueError(f"{where}: the inertia tensor must be positive semi-definite; its eigenvalues are "
-                             f"{np.round(np.linalg.eigvalsh(I), 6).tolist()}")
+                             f"{np.round(np.linalg.eigvalsh(inertia), 6).tolist()}")
         m = _value(link["mass"], names, f"{where}, mass")
         if m < 0:
             raise ValueError(f"{where}: the mass must not be negative; got {m}")
         out["mass"].append(m)
         out["com"].append(com)
-        out["inertia"].append(I)
-        for key, default in (("motor_mass", 0), ("rotor_inertia", 0), ("gear_ratio", 1), ("viscous", 0), ("coulomb", 0)):
+        out["inertia"].append(inertia)
+        optional = (("motor_mass", 0), ("rotor_inertia", 0), ("gear_ratio", 1), ("viscous", 0), ("coulomb", 0))
+        for key, default in optional:
             out[key].append(_value(link.get(key, default), names, f"{where}, {key}"))
     g = np.array([_value(x, names, f"{file}: dynamics gravity") for x in dyn.get("gravity", [0, 0, "-9.81"])])
     return Physical(**{k: np.array(v) for k, v in out.items()}, gravity=g)
@@ -96,7 +97,7 @@ def parameters(phys):
     pi = np.zeros((n, 11))
     for i in range(n):
         m, r, IC = phys.mass[i], phys.com[i], phys.inertia[i]
-        I_o = IC + m * (r @ r * np.eye(3) - np.outer(r, r))  # parallel axis to the frame origin (the motor adds nothing)
+        I_o = IC + m * (r @ r * np.eye(3) - np.outer(r, r))  # parallel axis to the frame origin (the motor: none)
         pi[i, 0] = m + (phys.motor_mass[i + 1] if i + 1 < n else 0.0)
         pi[i, 1:4] = m * r
         pi[i, 4:10] = I_o[0, 0], I_o[0, 1], I_o[0, 2], I_o[1, 1], I_o[1, 2], I_o[2, 2]
@@ -292,8 +293,11 @@ def integrate(model, q0, qd0, T=1.0, dt=1e-3, tau=None, method="rk4", he=None):
     q, qd = model.arm.check_q(q0, "q0").copy(), model.arm.check_q(qd0, "qd0").copy()
     if not (T > 0 and 0 < dt <= T):
         raise ValueError(f"need 0 < dt ≤ T; got T = {T}, dt = {dt}")
-    torque = (lambda t, q, qd: np.zeros(model.n)) if tau is None else (
-        tau if callable(tau) else (lambda t, q, qd, c=np.asarray(tau, dtype=float): c))
+    if tau is None or not callable(tau):
+        constant = np.zeros(model.n) if tau is None else np.asarray(tau, dtype=float)
+        torque = lambda t, q, qd: constant  # noqa: E731
+    else:
+        torque = tau
     N = int(round(T / dt))
     t = np.arange(N + 1) * dt
     Q, QD, QDD, TAU = (np.empty((N + 1, model.n)) for _ in range(4))
@@ -339,13 +343,12 @@ def newton_euler(arm, q, qd, qdd, phys=None, he=None):
         rc = R[i + 1] @ phys.com[i] + o[i + 1]  # centre of mass of link i, base frame
         mass[i] = phys.mass[i] + mm
         com[i] = (phys.mass[i] * rc + mm * o[i + 1]) / mass[i] if mass[i] > 0 else o[i + 1]
-        I = R[i + 1] @ phys.inertia[i] @ R[i + 1].T
+        inertia[i] = R[i + 1] @ phys.inertia[i] @ R[i + 1].T
         for m_, p_ in ((phys.mass[i], rc), (mm, o[i + 1])):  # parallel axis to the augmented centre of mass
             d = p_ - com[i]
-            I = I + m_ * (d @ d * np.eye(3) - np.outer(d, d))
+            inertia[i] += m_ * (d @ d * np.eye(3) - np.outer(d, d))
         if i + 1 < n:
-            I = I + Im[i + 1] * np.outer(z[i + 1], z[i + 1])
-        inertia[i] = I
+            inertia[i] += Im[i + 1] * np.outer(z[i + 1], z[i + 1])
     w, wd, a = np.zeros(3), np.zeros(3), -phys.gravity
     W, WD, AC, WDM = np.zeros((n, 3)), np.zeros((n, 3)), np.zeros((n, 3)), np.zeros((n, 3))
     for i in range(n):
