@@ -82,3 +82,13 @@ def test_solutions_overlay_one_line_per_solution():
     assert [t.get_text() for t in ax.get_legend().get_texts()] == list(sols.labels)
     widths = [line.get_linewidth() for line in ax.get_lines()]
     assert widths == sorted(widths, reverse=True)
+
+
+def test_force_ellipse_and_the_explorer_with_both():
+    arm = robots.load("two_link_planar")
+    ax = plot.velocity_ellipse(arm, [0.3, 0.9], force=True)
+    x, y = ax.get_lines()[0].get_data()
+    assert np.all(np.isfinite(x)) and np.all(np.isfinite(y))
+    plot.velocity_ellipse(arm, [0.3, 0.0], force=True)  # singular: drawn, not inf
+    box = widgets.jacobian_explorer(arm, q0=[0.3, 0.9], force=True)
+    assert "σ(J)" in box.children[0].children[1].value

@@ -180,15 +180,19 @@ def ellipse(center, U, lengths, ax=None, color="tab:purple", alpha=0.8, label=No
     return ax
 
 
-def velocity_ellipse(robot, q, ax=None, task=None, scale=0.3, color="tab:purple", label=None):
+def velocity_ellipse(robot, q, ax=None, task=None, scale=0.3, color="tab:purple", label=None, force=False):
     """The manipulability (velocity) ellipse of the end-effector, axes σ_i u_i of J_P (Sec. 3.9), drawn at p_e.
 
-    ``task`` picks the rows (default: planar_position for a planar arm, position otherwise); ``scale``
-    converts m/s per rad/s into metres on the drawing.
+    With ``force=True`` the force ellipse instead: the same axes, lengths 1/σ_i (a direction with σ = 0 is
+    drawn to the edge of the figure). ``task`` picks the rows (default: planar_position for a planar arm,
+    position otherwise); ``scale`` converts m/s per rad/s (or N per N m) into metres on the drawing.
     """
     task = task or ("planar_position" if robot.planar else "position")
     J = differential.task_jacobian(robot.jacobian(q), task)
     U, sigma = differential.velocity_ellipsoid(J)
+    if force:
+        zero = sigma <= differential.RANK_TOL * max(sigma[0], 1.0)
+        sigma = np.where(zero, 1.0 / (10 * _reach(robot) / scale), 1.0 / np.where(zero, 1.0, sigma))
     return ellipse(robot.fkine(q)[:3, 3], U, scale * sigma, ax=ax, color=color, label=label)
 
 

@@ -26,7 +26,7 @@ def unbalanced_forces(J, tol=dk.RANK_TOL):
 
 
 def force_ellipsoid(J):
-    """Axes of the force ellipsoid γᵀ(J Jᵀ)γ = 1 (Sec. 3.9): the velocity ellipsoid's directions, lengths 1/σ."""
+    """Axes of the force ellipsoid γᵀ(J Jᵀ)γ = 1 (Sec. 3.9): the velocity ellipsoid axes, lengths 1/σ (∞ at σ = 0)."""
     U, s = dk.velocity_ellipsoid(J)
-    with np.errstate(divide="ignore"):
-        return U, np.where(s > 0, 1.0 / np.maximum(s, 1e-300), np.inf)
+    zero = s <= dk.RANK_TOL * np.maximum(s[..., :1], 1.0)  # a singular direction: any force there costs no torque
+    return U, np.where(zero, np.inf, 1.0 / np.where(zero, 1.0, s))

@@ -65,8 +65,9 @@ def arm_sliders(arm, q0=None, frames=True):
     return w.VBox([w.HBox([w.VBox(sliders), numbers]), out])
 
 
-def jacobian_explorer(arm, q0=None, task=None, scale=0.3):
-    """Joint sliders showing the arm with its velocity ellipse, and J(q), w(q), σ(J) and any singularity, live."""
+def jacobian_explorer(arm, q0=None, task=None, scale=0.3, force=False):
+    """Joint sliders showing the arm with its velocity ellipse (and the force ellipse with ``force=True``),
+    and J(q), w(q), σ(J) and any singularity, live."""
     task = task or dk.task_of(arm)
     lim = joint_ranges(arm)
     q0 = np.clip(np.zeros(arm.n) if q0 is None else arm.check_q(q0), lim[:, 0], lim[:, 1])
@@ -83,8 +84,11 @@ def jacobian_explorer(arm, q0=None, task=None, scale=0.3):
         with out:
             out.clear_output(wait=True)
             ax = plot.arm(arm, q)
-            plot.velocity_ellipse(arm, q, ax=ax, scale=scale)
-            ax.set_title(f"{arm.title}: velocity ellipse (×{scale} m per m/s)")
+            plot.velocity_ellipse(arm, q, ax=ax, scale=scale, label="velocity")
+            if force:
+                plot.velocity_ellipse(arm, q, ax=ax, scale=scale, force=True, color="tab:green", label="force")
+                ax.legend(fontsize=8)
+            ax.set_title(f"{arm.title}: {'velocity and force ellipses' if force else 'velocity ellipse'} (×{scale})")
             plt.show()
 
     for s in sliders:

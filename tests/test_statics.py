@@ -1,0 +1,55 @@
+"""statics: τ = Jᵀγ by virtual work, forces in N(Jᵀ), the force ellipsoid dual to the velocity ellipsoid."""
+
+import numpy as np
+import pytest
+from hypothesis import given
+from strategies import configurations
+
+from robmod import differential as dk
+from robmod import robots, statics
+
+TWO = robots.load("two_link_planar")
+ANTHRO = robots.load("anthropomorphic")
+
+
+@given(configurations(ANTHRO))
+def test_virtual_work_balances(q):
+    """δW_τ = τᵀ δq equals δW_γ = γᵀ J δq for every virtual displacement."""
+    J = ANTHRO.jacobian(q)
+    gamma = np.array([1.0, -2.0, 0.5, 0.1, 0.2, -0.3])
+    tau = statics.joint_torques(J, gamma)
+    for dq in np.eye(3):
+        assert np.isclose(tau @ dq, gamma @ J @ dq)
+
+
+def test_joint_torques_batched_and_checked():
+    q = TWO.random_q(7, seed=1)
+    J = TWO.jacobian(q)[:, :2]
+    tau = statics.joint_torques(J, [0.0, 1.0])
+    assert tau.shape == (7, 2) and np.allclose(tau[3], J[3].T @ [0.0, 1.0])
+    with pytest.raises(ValueError, match="γ must have 2 components"):
+        statics.joint_torques(J, [1.0, 2.0, 3.0])
+
+
+def test_forces_needing_no_torque_at_a_singular_posture():
+    J = TWO.jacobian([0.3, 0.0])[:2]  # stretched arm
+    N = statics.unbalanced_forces(J)
+    assert N.shape == (2, 1)
+    assert np.allclose(statics.joint_torques(J, N[:, 0]), 0.0)
+    assert np.allclose(abs(N[:, 0] @ [np.cos(0.3), np.sin(0.3)]), 1.0)  # along the arm
+    assert statics.unbalanced_forces(TWO.jacobian([0.3, 0.8])[:2]).shape == (2, 0)
+
+
+def test_duality_of_the_spaces():
+    """N(J) ≡ R⊥(Jᵀ) and R(J) ≡ N⊥(Jᵀ), on the redundant three-link arm."""
+    J = dk.task_jacobian(robots.load("three_link_planar").jacobian([0.2, 0.5, -0.7]), "planar_position")
+    assert np.allclose(dk.null_space(J).T @ dk.range_space(J.T), 0.0)
+    assert dk.null_space(J.T).shape[1] == 0 and dk.range_space(J).shape[1] == 2
+
+
+def test_force_ellipsoid_is_the_dual_of_the_velocity_ellipsoid():
+    J = TWO.jacobian([0.3, 0.9])[:2]
+    Uv, sv = dk.velocity_ellipsoid(J)
+    Uf, sf = statics.force_ellipsoid(J)
+    assert np.allclose(Uf, Uv) and np.allclose(sf * sv, 1.0)
+    assert np.isinf(statics.force_ellipsoid(TWO.jacobian([0.3, 0.0])[:2])[1][-1])
