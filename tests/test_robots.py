@@ -60,7 +60,7 @@ def test_unknown_robot_lists_the_catalogue():
 
 
 def test_unknown_parameter_lists_the_known_ones():
-    with pytest.raises(ValueError, match=r"three_link_planar has no parameter\(s\) \['d4'\]; its parameters: a1, a2"):
+    with pytest.raises(ValueError, match=r"three_link_planar has no parameter\(s\) \['d4'\]; its parameters: .*a1, a2, a3"):
         robots.load("three_link_planar", d4=0.1)
     with pytest.raises(ValueError, match="parameter 'a1' must be a number"):
         robots.load("three_link_planar", a1="long")
@@ -104,7 +104,7 @@ def test_a_file_outside_the_catalogue_loads_by_path(tmp_path):
      r"my_arm.toml: the rotation part of tool must be a rotation matrix.*det R = -1"),
     (lambda t: t.replace("[[links]]", "[links]"), r"my_arm.toml: 'links' must be a non-empty array"),
     (lambda t: t + "colour = 'red'\n", r"link 1: unknown field\(s\) \['colour'\]"),
-    (lambda t: "colour = 'red'\n" + t, r"my_arm.toml: unknown top-level field\(s\) \['colour'\]"),
+    (lambda t: "colour = 'red'\n" + t, r"my_arm.toml: unknown field\(s\) \['colour'\]"),
     (lambda t: t.replace("=", ":", 1), r"my_arm.toml: not valid TOML"),
 ])
 def test_malformed_files_name_the_file_and_the_field(tmp_path, edit, message):

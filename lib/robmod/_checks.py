@@ -59,6 +59,16 @@ def choice(value, options, name):
     return value
 
 
+def fields(table, allowed, required, where):
+    """Check a table of a robot file: no unknown field, every required one present (errors name ``where``)."""
+    unknown = set(table) - set(allowed)
+    if unknown:
+        raise ValueError(f"{where}: unknown field(s) {sorted(unknown)}; allowed: {sorted(allowed)}")
+    for field in required:
+        if field not in table:
+            raise ValueError(f"{where}: missing field {field!r}")
+
+
 def warn(message, category):
     """Issue a warning attributed to the first caller outside robmod (the notebook cell or script line)."""
     level, frame = 2, sys._getframe(1)

@@ -20,7 +20,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from . import robots as _robots
-from ._checks import choice
+from ._checks import choice, fields
 
 PARAMETER_NAMES = ("m", "m ℓCx", "m ℓCy", "m ℓCz", "Îxx", "Îxy", "Îxz", "Îyy", "Îyz", "Îzz", "Im")
 _LINK_KEYS = {"mass", "com", "inertia", "motor_mass", "rotor_inertia", "gear_ratio", "viscous", "coulomb"}
@@ -62,12 +62,7 @@ def physical(arm):
     out = {k: [] for k in ("mass", "com", "inertia", "motor_mass", "rotor_inertia", "gear_ratio", "viscous", "coulomb")}
     for i, link in enumerate(links, start=1):
         where = f"{file}: dynamics link {i}"
-        unknown = set(link) - _LINK_KEYS
-        if unknown:
-            raise ValueError(f"{where}: unknown field(s) {sorted(unknown)}; allowed: {sorted(_LINK_KEYS)}")
-        for key in ("mass", "com", "inertia"):
-            if key not in link:
-                raise ValueError(f"{where}: missing field {key!r}")
+        fields(link, _LINK_KEYS, ("mass", "com", "inertia"), where)
         com = np.array([_value(x, names, f"{where}, com") for x in link["com"]])
         inertia = np.array([[_value(x, names, f"{where}, inertia") for x in row] for row in link["inertia"]])
         if com.shape != (3,) or inertia.shape != (3, 3):

@@ -19,6 +19,7 @@ from pathlib import Path
 
 import numpy as np
 
+from ._checks import fields
 from .arm import JOINT_TYPES, Link, SerialArm
 
 DATA_DIR = Path(__file__).resolve().parents[2] / "data" / "robots"
@@ -94,12 +95,7 @@ def read(name):
         spec = tomllib.loads(path.read_text(encoding="utf-8"))
     except tomllib.TOMLDecodeError as exc:
         raise ValueError(f"{path.name}: not valid TOML ({exc})") from None
-    unknown = set(spec) - _TOP_KEYS
-    if unknown:
-        raise ValueError(f"{path.name}: unknown top-level field(s) {sorted(unknown)}; allowed: {sorted(_TOP_KEYS)}")
-    for field in ("title", "source", "links"):
-        if field not in spec:
-            raise ValueError(f"{path.name}: missing field {field!r}")
+    fields(spec, _TOP_KEYS, ("title", "source", "links"), path.name)
     if not isinstance(spec["links"], list) or not spec["links"]:
         raise ValueError(f"{path.name}: 'links' must be a non-empty array of tables ([[links]])")
     spec["file"], spec["path"] = path.name, str(path)
@@ -131,12 +127,7 @@ def link_rows(spec):
         where = f"{spec['file']}: link {i}"
         if not isinstance(row, dict):
             raise ValueError(f"{where}: must be a table with fields joint, a, alpha, d")
-        unknown = set(row) - _LINK_KEYS
-        if unknown:
-            raise ValueError(f"{where}: unknown field(s) {sorted(unknown)}; allowed: {sorted(_LINK_KEYS)}")
-        for field in ("joint", "a", "alpha", "d"):
-            if field not in row:
-                raise ValueError(f"{where}: missing field {field!r}")
+        fields(row, _LINK_KEYS, ("joint", "a", "alpha", "d"), where)
         if row["joint"] not in JOINT_TYPES:
             raise ValueError(f"{where}: field 'joint' must be 'R' or 'P'; got {row['joint']!r}")
         rows.append(row)

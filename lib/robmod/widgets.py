@@ -43,12 +43,24 @@ def joint_ranges(arm):
     return lim
 
 
-def arm_sliders(arm, q0=None, frames=True):
-    """One slider per joint of ``arm``; the arm is redrawn and T_e^b(q) printed at every move."""
+def _joint_sliders(arm, q0):
+    """One slider per joint, within its range, starting at q0 (clipped; zeros by default)."""
     lim = joint_ranges(arm)
     q0 = np.clip(np.zeros(arm.n) if q0 is None else arm.check_q(q0), lim[:, 0], lim[:, 1])
-    sliders = [_slider(name, q0[i], *lim[i], 0.01) for i, name in enumerate(arm.joint_names)]
-    out, numbers = w.Output(), w.HTML()
+    return [_slider(name, q0[i], *lim[i], 0.01) for i, name in enumerate(arm.joint_names)], w.Output(), w.HTML()
+
+
+def _assemble(controls, numbers, out, update):
+    """Wire the controls to ``update``, draw once, and lay out: controls and numbers above the figure."""
+    for c in controls:
+        c.observe(update, names="value")
+    update()
+    return w.VBox([w.HBox([w.VBox(controls), numbers]), out])
+
+
+def arm_sliders(arm, q0=None, frames=True):
+    """One slider per joint of ``arm``; the arm is redrawn and T_e^b(q) printed at every move."""
+    sliders, out, numbers = _joint_sliders(arm, q0)
 
     def update(*_):
         q = np.array([s.value for s in sliders])
@@ -59,20 +71,14 @@ def arm_sliders(arm, q0=None, frames=True):
             ax.set_title(arm.title)
             plt.show()
 
-    for s in sliders:
-        s.observe(update, names="value")
-    update()
-    return w.VBox([w.HBox([w.VBox(sliders), numbers]), out])
+    return _assemble(sliders, numbers, out, update)
 
 
 def jacobian_explorer(arm, q0=None, task=None, scale=0.3, force=False):
     """Joint sliders showing the arm with its velocity ellipse (and the force ellipse with ``force=True``),
     and J(q), w(q), σ(J) and any singularity, live."""
     task = task or dk.task_of(arm)
-    lim = joint_ranges(arm)
-    q0 = np.clip(np.zeros(arm.n) if q0 is None else arm.check_q(q0), lim[:, 0], lim[:, 1])
-    sliders = [_slider(name, q0[i], *lim[i], 0.01) for i, name in enumerate(arm.joint_names)]
-    out, numbers = w.Output(), w.HTML()
+    sliders, out, numbers = _joint_sliders(arm, q0)
 
     def update(*_):
         q = np.array([s.value for s in sliders])
@@ -91,10 +97,7 @@ def jacobian_explorer(arm, q0=None, task=None, scale=0.3, force=False):
             ax.set_title(f"{arm.title}: {'velocity and force ellipses' if force else 'velocity ellipse'} (×{scale})")
             plt.show()
 
-    for s in sliders:
-        s.observe(update, names="value")
-    update()
-    return w.VBox([w.HBox([w.VBox(sliders), numbers]), out])
+    return _assemble(sliders, numbers, out, update)
 
 
 _REPRESENTATIONS = {"ZYZ Euler": ori.euler_zyz_to_rot, "RPY": ori.rpy_to_rot}
@@ -121,10 +124,7 @@ def rotation_explorer(angles=(0.5, 0.6, -0.3), representation="ZYZ Euler"):
             plot.rotation(R)
             plt.show()
 
-    for s in [pick, *sliders]:
-        s.observe(update, names="value")
-    update()
-    return w.VBox([w.HBox([w.VBox([pick, *sliders]), numbers]), out])
+    return _assemble([pick, *sliders], numbers, out, update)
 
 
 __all__ = ["arm_sliders", "jacobian_explorer", "joint_ranges", "rotation_explorer"]
