@@ -168,3 +168,11 @@ def test_bad_input_gets_a_clear_error(kwargs, message):
     args.update(kwargs)
     with pytest.raises(ValueError, match=message):
         clik.simulate(**args)
+
+
+def test_a_diverging_run_is_stopped_with_the_reason():
+    arm = robots.load("scara")
+    q0 = np.array([0.3, 0.5, 0.5, 0.0])
+    target = np.r_[arm.fkine(q0)[:3, 3] + [0.05, 0.05, 0.1], 0.3]
+    with np.errstate(all="ignore"), pytest.raises(ValueError, match="the CLIK diverged at t = .*lower K or Δt"):
+        clik.simulate(arm, constant(target), q0, "transpose", "position_yaw", 5e4, T=1.0, dt=1e-2)

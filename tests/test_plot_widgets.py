@@ -20,8 +20,7 @@ def test_every_robot_draws_in_the_right_dimension(name):
     ax = plot.arm(arm, arm.random_q(1)[0])
     assert (ax.name == "3d") != arm.planar
     line = ax.get_lines()[0]
-    pts = arm.points(arm.random_q(1)[0])
-    assert len(line.get_xdata()) == len(pts)
+    assert len(line.get_xdata()) == len(arm.skeleton(arm.random_q(1)[0]))
 
 
 def test_the_drawn_polyline_is_the_arm():
@@ -29,7 +28,13 @@ def test_the_drawn_polyline_is_the_arm():
     q = np.array([0.3, 0.4, -0.2])
     ax = plot.arm(arm, q, frames=False)
     x, y = ax.get_lines()[0].get_data()
-    assert np.allclose(np.c_[x, y], arm.points(q)[:, :2])
+    assert np.allclose(np.c_[x, y], arm.points(q)[:, :2])  # no offsets d_i: the skeleton is the frame origins
+
+
+def test_the_scara_column_stands_upright():
+    arm = robots.load("scara")
+    body = arm.skeleton([0.3, 0.4, 0.5, 0.0])
+    assert np.allclose(body[1], [0.0, 0.0, 1.0])  # base → up the column by d1 = h, then along link 1
 
 
 def test_workspace_and_rotation_and_frames():
@@ -80,7 +85,7 @@ def test_solutions_overlay_one_line_per_solution():
     sols = ik.anthropomorphic(robots.load("anthropomorphic"), [0.5, 0.3, 0.4])
     ax = plot.solutions(robots.load("anthropomorphic"), sols, z_axes=(2,))
     assert [t.get_text() for t in ax.get_legend().get_texts()] == list(sols.labels)
-    widths = [line.get_linewidth() for line in ax.get_lines()]
+    widths = [line.get_linewidth() for line in ax.get_lines() if not line.get_label().startswith("_")]
     assert widths == sorted(widths, reverse=True)
 
 

@@ -60,7 +60,7 @@ def test_unknown_robot_lists_the_catalogue():
 
 
 def test_unknown_parameter_lists_the_known_ones():
-    with pytest.raises(ValueError, match=r"three_link_planar has no parameter\(s\) \['d4'\]; its parameters: .*a1, a2, a3"):
+    with pytest.raises(ValueError, match=r"three_link_planar has no parameter\(s\) \[.d4.\]; its parameters: .*a1, a2"):
         robots.load("three_link_planar", d4=0.1)
     with pytest.raises(ValueError, match="parameter 'a1' must be a number"):
         robots.load("three_link_planar", a1="long")

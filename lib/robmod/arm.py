@@ -179,6 +179,20 @@ class SerialArm:
         tip = (frames[..., -1, :, :] @ self.tool)[..., None, :3, 3]
         return np.concatenate([frames[..., :3, 3], tip], axis=-2)
 
+    def skeleton(self, q):
+        """The arm as drawn: base, then for each link the point o_{i-1} + d_i z_{i-1} (the offset along the joint
+        axis, where d_i ≠ 0) and o_i, then the end-effector — so a SCARA's column stands upright: ``(..., k, 3)``."""
+        frames = self.fkine_all(q)
+        o, z = frames[..., :3, 3], frames[..., :3, 2]
+        d = self._d + np.where(self._revolute, 0.0, self.check_q(q))
+        pts = [o[..., 0, :]]
+        for i in range(self.n):
+            if np.any(np.abs(d[..., i]) > 1e-12):
+                pts.append(o[..., i, :] + d[..., i, None] * z[..., i, :])
+            pts.append(o[..., i + 1, :])
+        pts.append((frames[..., -1, :, :] @ self.tool)[..., :3, 3])
+        return np.stack(pts, axis=-2)
+
     def random_q(self, size, seed=0):
         """``size`` configurations drawn uniformly within the joint limits (±π for a revolute joint without)."""
         lim = self.qlim

@@ -289,6 +289,11 @@ def simulate(arm, ref, q0, scheme="inverse", task=None, K=None, T=4.0, dt=1e-3, 
             if secondary is not None:
                 g = secondary.gradient(q)
                 qd = qd + k0 * (g - Jp @ (JA @ g))
+        step = np.abs(qd).max() * dt
+        if not step < 1e3:  # a step of a thousand radians (or metres), or no number at all
+            raise ValueError(f"the CLIK diverged at t = {t[k]:.4f} s (|q̇| Δt = {step:.3g}): the Euler step Δt = {dt} "
+                             "is too long for the gain K (for the transpose, Δt λ_max(J Jᵀ K) must stay below 2): "
+                             "lower K or Δt")
         Q[k], QD[k], X[k], E[k] = q, qd, x, e
         if tk.pose:
             Rs[k] = Te[:3, :3]

@@ -86,16 +86,18 @@ def arm(robot, q, ax=None, frames=True, color=LINK_COLOR, label=None, alpha=1.0,
         raise ValueError(f"plot.arm draws one configuration; got q of shape {q.shape}")
     dim = 2 if robot.planar else 3
     ax = axes(dim, ax)
-    pts = robot.points(q)
+    pts, body = robot.points(q), robot.skeleton(q)
     T = robot.fkine_all(q)
     reach = _reach(robot)
     if _is_3d(ax):
-        ax.plot(*pts.T, "-o", color=color, lw=lw, ms=6, mfc="white", alpha=alpha, label=label)
+        ax.plot(*body.T, "-", color=color, lw=lw, alpha=alpha, label=label)
+        ax.plot(*pts[:-1].T, "o", color=color, ms=6, mfc="white", alpha=alpha)
         ax.scatter(*pts[-1], color="tab:orange", s=30, zorder=5)
         if limits:
             _set_cube(ax, robot.base[:3, 3] + [0, 0, 0.25 * reach], 0.75 * reach)
     else:
-        ax.plot(pts[:, 0], pts[:, 1], "-o", color=color, lw=lw, ms=7, mfc="white", alpha=alpha, label=label)
+        ax.plot(body[:, 0], body[:, 1], "-", color=color, lw=lw, alpha=alpha, label=label)
+        ax.plot(pts[:-1, 0], pts[:-1, 1], "o", color=color, ms=7, mfc="white", alpha=alpha)
         ax.plot(*pts[0, :2], marker="s", color="k", ms=10)
         ax.plot(*pts[-1, :2], marker="o", color="tab:orange", ms=6)
         if limits:
@@ -217,8 +219,9 @@ def clik_report(res, arm=None, title=None, log_errors=True):
         if arm is not None and not np.isnan(arm.qlim[i, 0]):
             for limit in arm.qlim[i]:
                 axs[0, 0].axhline(limit, ls="--", lw=0.8, color=line.get_color())
-    _time_axes(axs[0, 0], "[rad]", "joint positions")
-    _time_axes(axs[0, 1], "[rad/s]", "joint velocities")
+    prismatic = arm is not None and not all(link.revolute for link in arm.links)
+    _time_axes(axs[0, 0], "[rad], [m]" if prismatic else "[rad]", "joint positions")
+    _time_axes(axs[0, 1], "[rad/s], [m/s]" if prismatic else "[rad/s]", "joint velocities")
     axs[0, 0].legend(fontsize=8)
     axs[0, 1].legend(fontsize=8)
     plot_err = axs[1, 0].semilogy if log_errors else axs[1, 0].plot
@@ -268,7 +271,7 @@ def animate(robot, q, t=None, frames=40, path=None, obstacle=None, interval=None
             ax.add_patch(plt.Circle(c[:2], r, color="tab:red", alpha=0.4))
         else:
             ax.scatter(*c, s=80, color="tab:red")
-    pts = robot.points(q[idx])
+    pts = robot.skeleton(q[idx])
     line = ax.plot([], [], "-o", color=LINK_COLOR, lw=4, ms=6, mfc="white")[0] if dim == 2 else None
     if dim == 2:
         reach = _reach(robot)
