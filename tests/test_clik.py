@@ -12,13 +12,6 @@ THREE = robots.load("three_link_planar")
 Q0 = np.array([PI, -PI / 2, -PI / 2])
 
 
-def constant(x):
-    x = np.asarray(x, dtype=float)
-    return traj.Reference(x=lambda t: np.broadcast_to(x, np.shape(t) + x.shape),
-                          xdot=lambda t: np.zeros(np.shape(t) + x.shape),
-                          xddot=lambda t: np.zeros(np.shape(t) + x.shape))
-
-
 def slide_reference(position_only=False):
     """The comparison's p_d(t) = [0.25(1 − cos πt), 0.25(2 + sin πt)], φ_d(t) = sin(πt/24)."""
     x = lambda t: np.stack([0.25 * (1 - np.cos(PI * t)), 0.25 * (2 + np.sin(PI * t)), np.sin(PI * t / 24)], -1)  # noqa: E731
@@ -59,14 +52,14 @@ def test_inverse_scheme_error_decays_like_exp_minus_K_t(k):
     """With ẋ_d = 0, ė = −K e: after Euler steps e_k = (1 − k Δt)^k e_0 (to first order in e)."""
     x0 = THREE.fkine(Q0)
     target = [x0[0, 3] + 1e-4, x0[1, 3] - 1e-4, 2e-4]
-    res = clik.simulate(THREE, constant(target), Q0, "inverse", "planar_pose", k, T=0.5, dt=1e-3)
+    res = clik.simulate(THREE, traj.constant(target), Q0, "inverse", "planar_pose", k, T=0.5, dt=1e-3)
     expected = (1 - k * 1e-3) ** np.arange(501)
     assert np.allclose(res.e / res.e[0], expected[:, None], atol=1e-3)
 
 
 def test_transpose_decreases_the_lyapunov_function():
     K = np.diag([50.0, 50.0])
-    res = clik.simulate(THREE, constant([0.4, 0.6]), Q0, "transpose", "planar_position", K, T=2.0, dt=1e-3)
+    res = clik.simulate(THREE, traj.constant([0.4, 0.6]), Q0, "transpose", "planar_position", K, T=2.0, dt=1e-3)
     V = 0.5 * np.einsum("ki,ij,kj->k", res.e, K, res.e)
     assert np.all(np.diff(V) <= 1e-15) and V[-1] < 1e-3 * V[0]
 
@@ -75,7 +68,7 @@ def test_null_space_motion_leaves_the_task_unchanged_and_raises_w():
     w = objectives.sines_squared(THREE)
     q0 = np.array([0.3, 0.4, -0.5])
     p = THREE.fkine(q0)[:2, 3]
-    res = clik.simulate(THREE, constant(p), q0, "pseudo_inverse", "planar_position", 500, T=1.0,
+    res = clik.simulate(THREE, traj.constant(p), q0, "pseudo_inverse", "planar_position", 500, T=1.0,
                         secondary=w, k0=50.0)
     assert res.position_error.max() < 1e-5  # Euler steps leave N(J) at second order only
     assert np.all(np.diff(res.w) >= -1e-12) and res.w[-1] > res.w[0] + 1e-3
@@ -105,7 +98,7 @@ def test_orientation_errors_converge_on_the_six_dof_arm(error):
     T0 = arm.fkine(q0)
     phi0 = dk.euler_angles(T0[:3, :3])
     target = np.r_[T0[:3, 3] + [0.02, -0.01, 0.03], phi0 + [0.05, -0.04, 0.06]]
-    res = clik.simulate(arm, constant(target), q0, "inverse", "pose", np.diag([50.0] * 6), T=0.5,
+    res = clik.simulate(arm, traj.constant(target), q0, "inverse", "pose", np.diag([50.0] * 6), T=0.5,
                         orientation_error=error)
     assert res.position_error[-1] < 1e-4 * res.position_error[0]
     assert res.orientation_error_norm[-1] < 1e-4 * res.orientation_error_norm[0]
@@ -175,4 +168,4 @@ def test_a_diverging_run_is_stopped_with_the_reason():
     q0 = np.array([0.3, 0.5, 0.5, 0.0])
     target = np.r_[arm.fkine(q0)[:3, 3] + [0.05, 0.05, 0.1], 0.3]
     with np.errstate(all="ignore"), pytest.raises(ValueError, match="the CLIK diverged at t = .*lower K or Δt"):
-        clik.simulate(arm, constant(target), q0, "transpose", "position_yaw", 5e4, T=1.0, dt=1e-2)
+        clik.simulate(arm, traj.constant(target), q0, "transpose", "position_yaw", 5e4, T=1.0, dt=1e-2)

@@ -83,3 +83,12 @@ def test_reference_components_must_agree():
         bad.sample(np.linspace(0, 1, 3))
     with pytest.raises(ValueError, match="duration T > 0"):
         traj.sinusoidal(1.0, 0.0)
+
+
+def test_constant_and_components():
+    x, xd, xdd = traj.constant([0.1, 0.2, 0.3]).sample(np.linspace(0, 1, 4))
+    assert np.allclose(x, [0.1, 0.2, 0.3]) and np.allclose(xd, 0) and np.allclose(xdd, 0)
+    circle = traj.circle([1.0, 0.5, 0.0], 0.4, traj.sinusoidal(2 * np.pi * 0.4, 1.0))
+    x2, xd2, _ = circle.components(0, 1).sample(np.linspace(0, 1, 5))
+    x3, xd3, _ = circle.sample(np.linspace(0, 1, 5))
+    assert x2.shape == (5, 2) and np.allclose(x2, x3[:, :2]) and np.allclose(xd2, xd3[:, :2])

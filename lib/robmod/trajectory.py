@@ -132,6 +132,12 @@ class Reference:
     xdot: Callable
     xddot: Callable | None = None
 
+    def components(self, *index):
+        """The Reference of the chosen components only, e.g. ``ref.components(0, 1)`` for x, y of a 3-D path."""
+        idx = list(index)
+        pick = lambda f: None if f is None else (lambda t: np.asarray(f(t))[..., idx])  # noqa: E731
+        return Reference(x=pick(self.x), xdot=pick(self.xdot), xddot=pick(self.xddot))
+
     def sample(self, t):
         """x_d, ẋ_d, ẍ_d on the time grid ``t`` (shape (N,)), each of shape (N, m)."""
         t = np.asarray(t, dtype=float)
@@ -152,6 +158,15 @@ class Reference:
             if v is not None and v.shape[1] != m:
                 raise ValueError(f"Reference.{name} gives {v.shape[1]} components but x gives {m}")
         return tuple(out)
+
+
+def constant(x):
+    """A reference at rest at x: x_d(t) = x, ẋ_d = ẍ_d = 0 (a set-point for the CLIK schemes)."""
+    x = np.asarray(x, dtype=float)
+    zero = np.zeros_like(x)
+    return Reference(x=lambda t: np.broadcast_to(x, np.shape(t) + x.shape),
+                     xdot=lambda t: np.broadcast_to(zero, np.shape(t) + x.shape),
+                     xddot=lambda t: np.broadcast_to(zero, np.shape(t) + x.shape))
 
 
 def segment(p0, p1, timing):
