@@ -94,6 +94,8 @@ def test_force_ellipse_and_the_explorer_with_both():
     ax = plot.velocity_ellipse(arm, [0.3, 0.9], force=True)
     x, y = ax.get_lines()[0].get_data()
     assert np.all(np.isfinite(x)) and np.all(np.isfinite(y))
-    plot.velocity_ellipse(arm, [0.3, 0.0], force=True)  # singular: drawn, not inf
+    ax = plot.velocity_ellipse(arm, [0.3, 0.0], force=True)  # singular: the infinite axis runs off the figure
+    x, y = ax.get_lines()[0].get_data()
+    assert np.all(np.isfinite(x)) and np.ptp(x) > 10
     box = widgets.jacobian_explorer(arm, q0=[0.3, 0.9], force=True)
     assert "σ(J)" in box.children[0].children[1].value

@@ -194,7 +194,7 @@ def velocity_ellipse(robot, q, ax=None, task=None, scale=0.3, color="tab:purple"
     U, sigma = differential.velocity_ellipsoid(J)
     if force:
         zero = sigma <= differential.RANK_TOL * max(sigma[0], 1.0)
-        sigma = np.where(zero, 1.0 / (10 * _reach(robot) / scale), 1.0 / np.where(zero, 1.0, sigma))
+        sigma = np.where(zero, 10 * _reach(robot) / scale, 1.0 / np.where(zero, 1.0, sigma))  # ∞: off the figure
     return ellipse(robot.fkine(q)[:3, 3], U, scale * sigma, ax=ax, color=color, label=label)
 
 
