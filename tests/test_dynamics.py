@@ -144,3 +144,26 @@ def write(tmp_path, dyn):
 def test_bad_dynamic_data_is_refused(tmp_path, dyn, message):
     with pytest.raises(ValueError, match=message):
         dynamics.lagrange(write(tmp_path, dyn))
+
+
+def test_derivation_in_the_books_symbols_is_the_closed_form():
+    import sympy as sp
+
+    from robmod import symbolic
+
+    model = MODELS["two_link_planar"]
+    S = symbolic.parameter_symbols(model.arm)
+    a1, l1, l2, ml1, ml2, Il1, Il2, mm2, Im1, Im2, kr1, kr2, g = (S[k] for k in (
+        "a1", "l1", "l2", "ml1", "ml2", "Il1", "Il2", "mm2", "Im1", "Im2", "kr1", "kr2", "g"))
+    c1, c2, c12 = sp.symbols("c_1 c_2 c_12", real=True)
+    b11 = Il1 + ml1 * l1**2 + kr1**2 * Im1 + Il2 + ml2 * (a1**2 + l2**2 + 2 * a1 * l2 * c2) + Im2 + mm2 * a1**2
+    b12 = Il2 + ml2 * (l2**2 + a1 * l2 * c2) + kr2 * Im2
+    b22 = Il2 + ml2 * l2**2 + kr2**2 * Im2
+    assert symbolic.equal(model.in_physical_symbols(model.sym["B"]), sp.Matrix([[b11, b12], [b12, b22]]))
+    g_book = sp.Matrix([(ml1 * l1 + mm2 * a1 + ml2 * a1) * g * c1 + ml2 * l2 * g * c12, ml2 * l2 * g * c12])
+    assert symbolic.equal(model.in_physical_symbols(model.sym["g"]), g_book)
+
+
+def test_gravity_is_a_parameter_too():
+    model = MODELS["pendulum"]
+    assert np.isclose(model.with_parameters(g=1.62).g([0.5])[0], 2.0 * 1.62 * 0.5 * np.sin(0.5))

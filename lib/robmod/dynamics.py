@@ -48,14 +48,37 @@ def _value(expr, names, where):
         raise ValueError(f"{where}: {exc}") from None
 
 
-def physical(arm):
-    """The robot file's [dynamics] section evaluated with the arm's parameters, checked (a :class:`Physical`)."""
+def _dynamics_table(arm):
     spec = arm.spec or {}
     file = spec.get("file", arm.label)
     if "dynamics" not in spec:
         raise ValueError(f"{file}: no [dynamics] section — {arm.label} has no dynamic data (masses, inertias)")
-    dyn = spec["dynamics"]
-    names = {"pi": np.pi, **spec["parameters"]}
+    return spec["dynamics"], file
+
+
+def physical_symbols(arm):
+    """The [dynamics] data in sympy, in the file's parameter symbols: a :class:`Physical` of object arrays."""
+    import sympy as sp
+
+    from . import symbolic
+
+    dyn, _ = _dynamics_table(arm)
+    names = {"pi": sp.pi, **symbolic.parameter_symbols(arm)}
+    ev = lambda x: sp.sympify(_robots.evaluate(x, names), rational=True)  # noqa: E731
+    links = dyn.get("links", [])
+    get = lambda key, default: np.array([ev(link.get(key, default)) for link in links], dtype=object)  # noqa: E731
+    com = np.array([[ev(x) for x in link["com"]] for link in links], dtype=object)
+    inertia = np.array([[[ev(x) for x in row] for row in link["inertia"]] for link in links], dtype=object)
+    gravity = np.array([ev(x) for x in dyn.get("gravity", [0, 0, "-9.81"])], dtype=object)
+    return Physical(mass=get("mass", 0), com=com, inertia=inertia, motor_mass=get("motor_mass", 0),
+                    rotor_inertia=get("rotor_inertia", 0), gear_ratio=get("gear_ratio", 1), viscous=get("viscous", 0),
+                    coulomb=get("coulomb", 0), gravity=gravity)
+
+
+def physical(arm):
+    """The robot file's [dynamics] section evaluated with the arm's parameters, checked (a :class:`Physical`)."""
+    dyn, file = _dynamics_table(arm)
+    names = {"pi": np.pi, **arm.spec["parameters"]}
     links = dyn.get("links", [])
     if len(links) != arm.n:
         raise ValueError(f"{file}: [dynamics] must have one [[dynamics.links]] per joint ({arm.n}); got {len(links)}")
@@ -89,18 +112,19 @@ def parameters(phys):
     """π (n × 11): per augmented link i (link i + the motor of joint i+1, at the origin of frame i) the mass,
     first moments m ℓ_C, inertia tensor Î about the origin of frame i, and the rotor inertia I_mi (Sec. 7.2.2)."""
     n = len(phys.mass)
-    pi = np.zeros((n, 11))
+    pi = np.zeros((n, 11), dtype=phys.mass.dtype)  # float, or object for sympy (physical_symbols)
     for i in range(n):
         m, r, IC = phys.mass[i], phys.com[i], phys.inertia[i]
-        I_o = IC + m * (r @ r * np.eye(3) - np.outer(r, r))  # parallel axis to the frame origin (the motor: none)
-        pi[i, 0] = m + (phys.motor_mass[i + 1] if i + 1 < n else 0.0)
+        eye = np.eye(3, dtype=int) if pi.dtype == object else np.eye(3)  # exact in sympy
+        I_o = IC + m * (r @ r * eye - np.outer(r, r))  # parallel axis to the frame origin (the motor: none)
+        pi[i, 0] = m + (phys.motor_mass[i + 1] if i + 1 < n else 0)
         pi[i, 1:4] = m * r
         pi[i, 4:10] = I_o[0, 0], I_o[0, 1], I_o[0, 2], I_o[1, 1], I_o[1, 2], I_o[2, 2]
         pi[i, 10] = phys.rotor_inertia[i]
     return pi
 
 
-def _derive(arm, gravity):
+def _derive(arm):
     """B, C, g, U and the regressor in sympy, with π and k_r as symbols (the expensive step: done once)."""
     import sympy as sp
 
@@ -112,7 +136,7 @@ def _derive(arm, gravity):
     qdd = [sp.Symbol(f"qdd_{i + arm.first_joint}", real=True) for i in range(n)]
     P = sp.Matrix(n, 11, lambda i, k: sp.Symbol(f"pi_{i + 1}_{k}", real=True))
     kr = [sp.Symbol(f"kr_{i + arm.first_joint}", real=True) for i in range(n)]
-    g0 = sp.Matrix([sp.nsimplify(x) for x in gravity])
+    g0 = sp.Matrix(list(physical_symbols(arm).gravity))  # in the file's symbols (g): an argument like the lengths
     T = [symbolic.simplify(F) for F in symbolic.frames(arm)]
     o, z, R = [F[:3, 3] for F in T], [F[:3, 2] for F in T], [F[:3, :3] for F in T]
     B, U = sp.zeros(n, n), 0
@@ -139,7 +163,9 @@ def _derive(arm, gravity):
         a = JO_prev.T * z[i - 1]
         a[i - 1] += kr[i - 1]
         B += P[i - 1, 10] * a * a.T
-    B = symbolic.simplify(B)
+    sin2 = lambda e: e.is_Pow and e.exp == 2 and isinstance(e.base, sp.sin)  # noqa: E731
+    pythagoras = lambda x: sp.expand(sp.expand(x).replace(sin2, lambda e: 1 - sp.cos(e.base.args[0]) ** 2))  # noqa: E731
+    B = symbolic.simplify(B.applyfunc(pythagoras))  # sin² = 1 − cos², so that sin² + cos² = 1 cancels
     dB = [[[sp.diff(B[i, j], q[k]) for k in range(n)] for j in range(n)] for i in range(n)]
     C = sp.Matrix(n, n, lambda i, j: sum(sp.Rational(1, 2) * (dB[i][j][k] + dB[i][k][j] - dB[j][k][i]) * qd[k]
                                          for k in range(n)))
@@ -187,6 +213,12 @@ class Model:
         """The same model with robot-file parameters changed (e.g. ``ml2=60``, ``kr1=50``): no new derivation."""
         arm = _robots.load(self.arm.spec["path"], **{**self.arm.spec["parameters"], **params})
         return Model(arm, self.sym, physical(arm))
+
+    def in_physical_symbols(self, expr):
+        """A derived expression (e.g. ``model.sym["B"]``) with π written in the robot file's physical symbols."""
+        P = self.sym["P"]
+        pi = parameters(physical_symbols(self.arm))
+        return expr.xreplace({P[i, k]: pi[i, k] for i in range(self.n) for k in range(11)})
 
     def _cols(self, x, name):
         x = self.arm.check_q(x, name)
@@ -258,7 +290,7 @@ class Model:
 def lagrange(arm):
     """The Lagrangian dynamic model of ``arm`` (a :class:`Model`); needs the robot file's [dynamics] section."""
     phys = physical(arm)
-    return Model(arm, _derive(arm, phys.gravity), phys)
+    return Model(arm, _derive(arm), phys)
 
 
 @dataclass
