@@ -172,7 +172,7 @@ def _kinematics(arm, fast):
 
 
 def _inverse3(G):
-    """Inverse and 1-norm condition number of a 2×2 or 3×3 matrix by the adjugate (Python floats: no numpy overhead)."""
+    """Inverse and a condition estimate of a 2×2 or 3×3 matrix by the adjugate (Python floats: no numpy overhead)."""
     if len(G) == 2:
         (a, b), (c, d) = G
         det = a * d - b * c
@@ -186,8 +186,8 @@ def _inverse3(G):
     if det == 0.0:
         return None, math.inf
     inv = [[x / det for x in row] for row in adj]
-    norm1 = lambda M: max(sum(abs(M[r][k]) for r in range(len(M))) for k in range(len(M)))  # noqa: E731
-    return inv, norm1(G) * norm1(inv)
+    g, h = sum(G, []), sum(inv, [])  # entries; n max|G| max|G⁻¹| bounds the 1-norm condition number within n
+    return inv, len(G) * max(max(g), -min(g)) * max(max(h), -min(h))
 
 
 def _inverse(G, t, q, arm, what):

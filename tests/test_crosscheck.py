@@ -1,0 +1,53 @@
+"""Cross-validation against Pinocchio, built from the same robot files: FK, J, inverse dynamics, B and g.
+
+Differences must be at round-off level at a few hundred random states. Without Pinocchio (PyPI ``pin``, see
+requirements-crosscheck.txt) these tests are skipped, and pytest prints why.
+"""
+
+import numpy as np
+import pytest
+
+from robmod import dynamics, peers, robots
+
+pin = pytest.importorskip("pinocchio", reason="Pinocchio (pip install -r requirements-crosscheck.txt) is not installed")
+
+SAMPLES = 200
+
+
+def without_rotors(name):
+    """The robot file with every rotor inertia I_m set to 0 (Pinocchio has no rotor–link coupling)."""
+    params = robots.read(name)["parameters"]
+    return robots.load(name, **{k: 0.0 for k in params if k.startswith("Im")})
+
+
+@pytest.mark.parametrize("name", robots.names())
+def test_forward_kinematics_and_jacobian_agree(name):
+    arm = robots.load(name)
+    model = peers.pinocchio_model(arm, with_dynamics=False)
+    data, tool = model.createData(), model.getFrameId("tool")
+    worst_T = worst_J = 0.0
+    for q in arm.random_q(SAMPLES, seed=21):
+        pin.framesForwardKinematics(model, data, q)
+        worst_T = max(worst_T, np.abs(data.oMf[tool].homogeneous - arm.fkine(q)).max())
+        J = pin.computeFrameJacobian(model, data, q, tool, pin.ReferenceFrame.LOCAL_WORLD_ALIGNED).reshape(6, arm.n)
+        worst_J = max(worst_J, np.abs(J - arm.jacobian(q)).max())
+    assert worst_T < 1e-12 and worst_J < 1e-12, (worst_T, worst_J)
+
+
+@pytest.mark.parametrize("name", [n for n in robots.names() if "dynamics" in robots.read(n)])
+def test_inverse_dynamics_inertia_and_gravity_agree(name):
+    arm = without_rotors(name)
+    model, lagrange = peers.pinocchio_model(arm), dynamics.lagrange(arm)
+    data = model.createData()
+    rng = np.random.default_rng(22)
+    scale = np.abs(lagrange.B(np.zeros(arm.n))).max()
+    worst = np.zeros(3)
+    for q in arm.random_q(SAMPLES, seed=23):
+        qd, qdd = rng.normal(size=arm.n), rng.normal(size=arm.n)
+        tau = lagrange.inverse(q, qd, qdd) - lagrange.friction(qd)
+        B = pin.crba(model, data, q)
+        B = np.triu(B) + np.triu(B, 1).T  # Pinocchio fills the upper triangle
+        worst = np.maximum(worst, [np.abs(pin.rnea(model, data, q, qd, qdd) - tau).max(),
+                                   np.abs(B - lagrange.B(q)).max(),
+                                   np.abs(pin.computeGeneralizedGravity(model, data, q) - lagrange.g(q)).max()])
+    assert np.all(worst < 1e-10 * max(scale, 1.0)), worst
