@@ -202,7 +202,7 @@ def _inverse(G, t, q, arm, what):
         except np.linalg.LinAlgError:
             cond = math.inf
     if 1.0 / NEAR_SINGULAR_TOL < cond < 1.0 / SINGULAR_TOL:
-        warn(f"{what} is close to a singularity at t = {t:.4f} s (condition number {cond:.2g}): the joint "
+        warn(f"{what} is close to a singularity at t = {t:.4f} s (condition number ≈ {cond:.2g}): the joint "
                       "velocities are large; consider scheme='dls'", KinematicSingularityWarning)
     if not cond < 1.0 / SINGULAR_TOL:
         kinds = dk.singularities(arm, q, tol=1e-6) if arm.spec else []
