@@ -34,7 +34,26 @@ def test_forward_kinematics_and_jacobian_agree(name):
     assert worst_T < 1e-12 and worst_J < 1e-12, (worst_T, worst_J)
 
 
-@pytest.mark.parametrize("name", [n for n in robots.names() if "dynamics" in robots.read(n)])
+WITH_DYNAMICS = [n for n in robots.names() if "dynamics" in robots.read(n)]
+SYMBOLIC = [n for n in WITH_DYNAMICS if len(robots.read(n)["links"]) <= dynamics.MAX_SYMBOLIC_JOINTS]
+
+
+@pytest.mark.parametrize("name", WITH_DYNAMICS)
+def test_newton_euler_agrees(name):
+    """robmod's numeric recursion against Pinocchio's RNEA, including the PUMA 560."""
+    arm = without_rotors(name)
+    model = peers.pinocchio_model(arm)
+    data, rng = model.createData(), np.random.default_rng(24)
+    worst = 0.0
+    for q in arm.random_q(SAMPLES // 4, seed=25):
+        qd, qdd = rng.normal(size=arm.n), rng.normal(size=arm.n)
+        tau = dynamics.newton_euler(arm, q, qd, qdd)
+        friction = dynamics.physical(arm).viscous * qd + dynamics.physical(arm).coulomb * np.sign(qd)
+        worst = max(worst, np.abs(pin.rnea(model, data, q, qd, qdd) - (tau - friction)).max())
+    assert worst < 1e-10, worst
+
+
+@pytest.mark.parametrize("name", SYMBOLIC)
 def test_inverse_dynamics_inertia_and_gravity_agree(name):
     arm = without_rotors(name)
     model, lagrange = peers.pinocchio_model(arm), dynamics.lagrange(arm)

@@ -167,3 +167,10 @@ def test_derivation_in_the_books_symbols_is_the_closed_form():
 def test_gravity_is_a_parameter_too():
     model = MODELS["pendulum"]
     assert np.isclose(model.with_parameters(g=1.62).g([0.5])[0], 2.0 * 1.62 * 0.5 * np.sin(0.5))
+
+
+def test_a_six_joint_arm_is_refused_with_the_way_out():
+    with pytest.raises(ValueError, match="puma560 has 6 joints.*use dynamics.newton_euler"):
+        dynamics.lagrange(robots.load("puma560"))
+    tau = dynamics.newton_euler(robots.load("puma560"), np.zeros(6), np.zeros(6), np.zeros(6))
+    assert tau.shape == (6,) and tau[0] == pytest.approx(0.0, abs=1e-12)  # gravity does no work about the vertical

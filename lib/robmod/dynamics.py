@@ -287,9 +287,20 @@ class Model:
         return self._U(qc, list(self.pi.ravel()), self.geometry)
 
 
+MAX_SYMBOLIC_JOINTS = 4  # beyond this the sympy derivation takes minutes: use newton_euler
+
+
 def lagrange(arm):
-    """The Lagrangian dynamic model of ``arm`` (a :class:`Model`); needs the robot file's [dynamics] section."""
+    """The Lagrangian dynamic model of ``arm`` (a :class:`Model`); needs the robot file's [dynamics] section.
+
+    The derivation is symbolic (seconds for up to three or four joints); a six-joint arm is refused with a
+    ValueError that points to :func:`newton_euler`, which computes its inverse dynamics numerically.
+    """
     phys = physical(arm)
+    if arm.n > MAX_SYMBOLIC_JOINTS:
+        raise ValueError(f"{arm.label} has {arm.n} joints: its symbolic Lagrangian would take minutes to derive "
+                         f"(robmod derives up to {MAX_SYMBOLIC_JOINTS}); use dynamics.newton_euler(arm, q, qd, qdd) "
+                         "for its inverse dynamics")
     return Model(arm, _derive(arm), phys)
 
 
