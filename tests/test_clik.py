@@ -169,3 +169,30 @@ def test_a_diverging_run_is_stopped_with_the_reason():
     target = np.r_[arm.fkine(q0)[:3, 3] + [0.05, 0.05, 0.1], 0.3]
     with np.errstate(all="ignore"), pytest.raises(ValueError, match="the CLIK diverged at t = .*lower K or Δt"):
         clik.simulate(arm, traj.constant(target), q0, "transpose", "position_yaw", 5e4, T=1.0, dt=1e-2)
+
+
+def test_second_order_on_a_moving_pose_uses_the_derivative_of_T_A():
+    """J̇_A q̇ must include d/dt T_A⁻¹(φ_e): the orientation error stays small on a moving 6-D reference."""
+    arm = robots.load("anthropomorphic_spherical_wrist")
+    from robmod import differential as dk
+
+    q0 = np.array([0.2, 0.5, -0.3, 0.4, 0.8, 0.1])
+    x0 = np.r_[arm.fkine(q0)[:3, 3], dk.euler_angles(arm.fkine(q0)[:3, :3])]
+    dx = np.array([0.05, -0.03, 0.04, 0.3, -0.2, 0.4])
+    ref = traj.segment(x0, x0 + dx, traj.quintic(1.0, 1.0))
+    res = clik.simulate(arm, ref, q0, "second_order", "pose", K=np.diag([100.0] * 6), KD=np.diag([20.0] * 6), T=1.0)
+    assert res.orientation_error_norm.max() < 1e-3 and res.position_error.max() < 1e-3
+
+
+def test_a_representation_singularity_is_named_as_such():
+    arm = robots.load("puma560")
+    q0 = np.array([0.0, -0.5, 0.0, 0.0, 0.5, 0.0])  # a_e vertical: ZYZ ϑ = 0, the arm itself is regular
+    from robmod import differential as dk
+
+    assert dk.singularities(arm, q0) == []
+    T0 = arm.fkine(q0)
+    target = np.r_[T0[:3, 3], 0.1, 0.2, 0.3]
+    with pytest.raises(SingularityError, match="representation singularity at t = 0.0000 s.*'quaternion'"):
+        clik.simulate(arm, traj.constant(target), q0, "inverse", "pose", 10.0, T=0.01)
+    res = clik.simulate(arm, traj.constant(target), q0, "inverse", "pose", 10.0, T=0.01, orientation_error="quaternion")
+    assert np.all(np.isfinite(res.q))

@@ -158,3 +158,8 @@ def test_bad_arguments():
         dk.task_jacobian(np.zeros((3, 2)), "position")
     with pytest.raises(ValueError, match="representation must be one of 'zyz', 'rpy'"):
         dk.T_euler([0, 1, 0], "xyz")
+
+
+def test_manipulability_is_zero_when_m_exceeds_n():
+    J = ARMS["anthropomorphic"].jacobian([0.3, 0.5, -0.8])  # 6 × 3: √det(J Jᵀ) = 0
+    assert dk.manipulability(J) == 0.0 and dk.manipulability(J[:3]) > 0

@@ -154,3 +154,29 @@ def test_equivalent_postures():
     assert ik.equivalent(arm, q, q + [2 * np.pi, -2 * np.pi, 0, 0, 4 * np.pi, 0])
     assert not ik.equivalent(arm, q, q + [0, 0, 2 * np.pi, 0, 0, 0])  # the prismatic joint is not periodic
     assert ik.equivalent(arm, np.stack([q, q + 1]), q).tolist() == [True, False]
+
+
+@pytest.mark.parametrize("name", ["two_link_planar", "three_link_planar", "scara"])
+def test_planar_solvers_undo_a_base_turned_about_the_vertical(name):
+    from robmod import orientation as ori
+    from robmod import transforms
+    from robmod.arm import SerialArm
+
+    a0 = ARMS[name]
+    arm = SerialArm(a0.links, base=transforms.homogeneous(ori.rotz(0.7), [0.3, -0.2, 0.1]), tool=a0.tool, name=name)
+    q = a0.random_q(1, seed=4)[0]
+    T = arm.fkine(q)
+    solve, target, _ = CASES[name]
+    sols = solve(arm, T)
+    assert np.allclose(target(arm.fkine(sols.q)), target(T), atol=1e-9)
+
+
+def test_degenerate_arms_and_targets_are_refused():
+    from robmod.arm import Link, SerialArm
+
+    with pytest.raises(ValueError, match="link lengths a1, a2 > 0; got 1, 0"):
+        ik.two_link_planar(SerialArm([Link(a=1.0), Link(a=0.0)]), [0.6, 0.8])
+    with pytest.raises(ValueError, match="must be finite"):
+        ik.anthropomorphic(ARMS["anthropomorphic"], [np.nan, 0.1, 0.2])
+    with pytest.raises(ValueError, match="must be finite"):
+        ARMS["two_link_planar"].fkine([np.nan, 0.0])

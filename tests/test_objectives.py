@@ -46,3 +46,15 @@ def test_bad_arguments():
         ob.obstacle(THREE, 0.3)
     with pytest.raises(ValueError, match="joints must be numbered 1…3"):
         ob.sines_squared(THREE, joints=(3, 4))
+
+
+def test_the_tool_counts_as_part_of_the_last_link():
+    from robmod import transforms
+    from robmod.arm import SerialArm
+
+    base = robots.load("two_link_planar")
+    arm = SerialArm(base.links, tool=transforms.homogeneous(p=[0.5, 0.0, 0.0]))
+    w = ob.obstacle(arm, [2.4, 0.0])
+    assert np.isclose(w.value([0.0, 0.0]), 0.0)  # the tool spans 2.0 … 2.5 on the x axis
+    q = arm.random_q(20, seed=5)
+    assert np.allclose(w.gradient(q), ob.numeric_gradient(w, q), atol=1e-6)

@@ -92,3 +92,8 @@ def test_constant_and_components():
     x2, xd2, _ = circle.components(0, 1).sample(np.linspace(0, 1, 5))
     x3, xd3, _ = circle.sample(np.linspace(0, 1, 5))
     assert x2.shape == (5, 2) and np.allclose(x2, x3[:, :2]) and np.allclose(xd2, xd3[:, :2])
+
+
+def test_a_segment_needs_a_nonzero_length_law():
+    with pytest.raises(ValueError, match="L ≠ 0.*traj.constant"):
+        traj.segment([0.0, 0.0], [1.0, 0.0], traj.sinusoidal(L=0.0, T=1.0))

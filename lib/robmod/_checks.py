@@ -16,6 +16,8 @@ def vectors(x, size, name):
     arr = np.asarray(x, dtype=float)
     if arr.ndim == 0 or arr.shape[-1] != size:
         raise ValueError(f"{name} must have shape (..., {size}); got shape {arr.shape}")
+    if not np.all(np.isfinite(arr)):
+        raise ValueError(f"{name} must be finite; it contains inf or nan")
     return arr
 
 

@@ -112,6 +112,8 @@ class SerialArm:
         if arr.ndim == 0 or arr.shape[-1] != self.n:
             raise ValueError(f"{name} must have {self.n} joint values in its last axis for {self.label}; "
                              f"got shape {arr.shape}")
+        if not np.all(np.isfinite(arr)):
+            raise ValueError(f"{name} must be finite; it contains inf or nan")
         return arr
 
     @property

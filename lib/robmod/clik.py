@@ -38,16 +38,16 @@ SINGULAR_TOL = 1e-10  # 1 / (1-norm condition number) of J_A (or J_A J_Aᵀ) bel
 NEAR_SINGULAR_TOL = 1e-6  # … and below which a KinematicSingularityWarning says so
 
 
-def _wrap(a):
-    return np.pi - np.mod(np.pi - a, 2 * np.pi)
-
-
 def _nearest_zyz(R, phi_ref):
     """The ZYZ angles of R (either branch, any 2π shift) nearest to ``phi_ref``: a continuous φ_e(t), batched."""
     cands = np.stack([ori.zyz_unchecked(R, b)[0] for b in ("positive", "negative")])
-    cands = phi_ref + _wrap(cands - phi_ref)
+    cands = phi_ref + ori.wrap(cands - phi_ref)
     pick = np.argmin(np.abs(cands - phi_ref).sum(axis=-1), axis=0)
     return np.take_along_axis(cands, np.asarray(pick)[None, ..., None], axis=0)[0]
+
+
+class _RepresentationSingular(Exception):
+    """Raised inside a step where the ZYZ angles of R_e have sin ϑ = 0 (turned into a SingularityError)."""
 
 
 class _Task:
@@ -88,15 +88,17 @@ class _Task:
     def errors(self, k, T, J, x, xd, xdot_d, K, feedback):
         """(e, the Jacobian the scheme inverts, the command u with q̇ = J⁻¹ u) at step k."""
         e = xd - x
-        if not self.pose or self.orientation_error == "euler_zyz":
-            Jt = J[self.rows]
-            if self.pose:
-                Jt = np.linalg.solve(dk.T_A(x[3:]), J)  # J_A = T_A⁻¹(φ_e) J
-            return e, Jt, xdot_d + (K @ e if feedback else 0.0)
+        if not self.pose:
+            return e, J[self.rows], xdot_d + (K @ e if feedback else 0.0)
+        if self.orientation_error == "euler_zyz":
+            if abs(math.sin(x[4])) < 1e-10:
+                raise _RepresentationSingular
+            JA = np.linalg.solve(dk.T_A(x[3:]), J)  # J_A = T_A⁻¹(φ_e) J
+            return e, JA, xdot_d + (K @ e if feedback else 0.0)
         Rd, Re, wd = self.Rd[k], T[:3, :3], self.wd[k]
         if self.orientation_error == "angle_axis":
-            eo = 0.5 * sum(np.cross(Re[:, k], Rd[:, k]) for k in range(3))
-            L = -0.5 * sum(ori.skew(Rd[:, k]) @ ori.skew(Re[:, k]) for k in range(3))
+            eo = 0.5 * sum(np.cross(Re[:, c], Rd[:, c]) for c in range(3))
+            L = -0.5 * sum(ori.skew(Rd[:, c]) @ ori.skew(Re[:, c]) for c in range(3))
             e = np.r_[e[:3], eo]
             Ke = K @ e if feedback else np.zeros(6)
             u = np.r_[xdot_d[:3] + Ke[:3], np.linalg.solve(L, L.T @ wd + Ke[3:])]
@@ -265,42 +267,47 @@ def simulate(arm, ref, q0, scheme="inverse", task=None, K=None, T=4.0, dt=1e-3, 
         Te, J = kin(q)
         JA = tk.errors(0, Te, J, tk.measure(Te, xd_all[0]), xd_all[0], xdot_all[0], K, False)[1]
         qd = _inverse(JA, 0.0, q, arm, "J_A") @ xdot_all[0]
-    for k in range(N + 1):
-        Te, J = kin(q)
-        x = tk.measure(Te, xd_all[k])
-        e, JA, u = tk.errors(k, Te, J, x, xd_all[k], xdot_all[k], K, feedback)
-        if scheme == "transpose":
-            qd = JA.T @ (K @ e)
-        elif scheme == "dls":
-            qd = dk.dls(JA, damping) @ u
-        elif scheme == "second_order":
-            JAinv = _inverse(JA, t[k], q, arm, "J_A")
-            h = 1e-6
-            Jp = tk.errors(k, *kin(q + h * qd), x, xd_all[k], xdot_all[k], K, False)[1]
-            Jm = tk.errors(k, *kin(q - h * qd), x, xd_all[k], xdot_all[k], K, False)[1]
-            Jdot_qd = (Jp - Jm) @ qd / (2 * h)
-            edot = xdot_all[k] - JA @ qd
-            qdd = JAinv @ (xddot_all[k] + KD @ edot + K @ e - Jdot_qd)
-        elif m == n:
-            qd = _inverse(JA, t[k], q, arm, "J_A") @ u
-        else:
-            Jp = JA.T @ _inverse(JA @ JA.T, t[k], q, arm, "J_A J_Aᵀ")
-            qd = Jp @ u
-            if secondary is not None:
-                g = secondary.gradient(q)
-                qd = qd + k0 * (g - Jp @ (JA @ g))
-        step = np.abs(qd).max() * dt
-        if not step < 1e3:  # a step of a thousand radians (or metres), or no number at all
-            raise ValueError(f"the CLIK diverged at t = {t[k]:.4f} s (|q̇| Δt = {step:.3g}): the Euler step Δt = {dt} "
-                             "is too long for the gain K (for the transpose, Δt λ_max(J Jᵀ K) must stay below 2): "
-                             "lower K or Δt")
-        Q[k], QD[k], X[k], E[k] = q, qd, x, e
-        if tk.pose:
-            Rs[k] = Te[:3, :3]
-        if k < N:
-            q = q + qd * dt
-            if scheme == "second_order":
-                qd = qd + qdd * dt
+    try:
+        for k in range(N + 1):
+            Te, J = kin(q)
+            x = tk.measure(Te, xd_all[k])
+            e, JA, u = tk.errors(k, Te, J, x, xd_all[k], xdot_all[k], K, feedback)
+            if scheme == "transpose":
+                qd = JA.T @ (K @ e)
+            elif scheme == "dls":
+                qd = dk.dls(JA, damping) @ u
+            elif scheme == "second_order":
+                JAinv = _inverse(JA, t[k], q, arm, "J_A")
+                h = 1e-6
+                Jp, Jm = (tk.errors(k, Ts, Js, tk.measure(Ts, xd_all[k]), xd_all[k], xdot_all[k], K, False)[1]
+                          for Ts, Js in (kin(q + h * qd), kin(q - h * qd)))  # J_A along q ± h q̇, with φ_e there
+                Jdot_qd = (Jp - Jm) @ qd / (2 * h)
+                edot = xdot_all[k] - JA @ qd
+                qdd = JAinv @ (xddot_all[k] + KD @ edot + K @ e - Jdot_qd)
+            elif m == n:
+                qd = _inverse(JA, t[k], q, arm, "J_A") @ u
+            else:
+                Jp = JA.T @ _inverse(JA @ JA.T, t[k], q, arm, "J_A J_Aᵀ")
+                qd = Jp @ u
+                if secondary is not None:
+                    g = secondary.gradient(q)
+                    qd = qd + k0 * (g - Jp @ (JA @ g))
+            step = np.abs(qd).max() * dt
+            if not step < 1e3:  # a step of a thousand radians (or metres), or no number at all
+                raise ValueError(f"the CLIK diverged at t = {t[k]:.4f} s (|q̇| Δt = {step:.3g}): the Euler step "
+                                 f"Δt = {dt} is too long for the gain K (for the transpose, Δt λ_max(J Jᵀ K) must stay "
+                                 "below 2): lower K or Δt")
+            Q[k], QD[k], X[k], E[k] = q, qd, x, e
+            if tk.pose:
+                Rs[k] = Te[:3, :3]
+            if k < N:
+                q = q + qd * dt
+                if scheme == "second_order":
+                    qd = qd + qdd * dt
+    except _RepresentationSingular:
+        raise SingularityError(f"representation singularity at t = {t[k]:.4f} s, q = {np.round(q, 4).tolist()}: "
+                               "the ZYZ angles of R_e have sin ϑ = 0, so J_A = T_A⁻¹ J does not exist (the arm itself "
+                               "may be fine); use orientation_error='angle_axis' or 'quaternion'") from None
     if tk.pose and tk.orientation_error != "euler_zyz":
         X[:, 3:] = _nearest_zyz(Rs, xd_all[:, 3:])
     w = secondary.value(Q) if secondary is not None else None

@@ -140,8 +140,10 @@ def null_space(J, tol=RANK_TOL):
 
 
 def manipulability(J):
-    """w = √det(J Jᵀ), eq. (3.56): the product of the singular values; 0 at a singularity. Batched."""
-    return np.prod(singular_values(J), axis=-1)
+    """w = √det(J Jᵀ), eq. (3.56): the product of the singular values (m ≤ n; 0 when m > n); 0 at a singularity."""
+    J = np.asarray(J, dtype=float)
+    w = np.prod(singular_values(J), axis=-1)
+    return w if J.shape[-2] <= J.shape[-1] else np.zeros_like(w)
 
 
 def velocity_ellipsoid(J):

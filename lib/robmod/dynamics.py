@@ -287,13 +287,13 @@ class Model:
         return self._U(qc, list(self.pi.ravel()), self.geometry)
 
 
-MAX_SYMBOLIC_JOINTS = 4  # beyond this the sympy derivation takes minutes: use newton_euler
+MAX_SYMBOLIC_JOINTS = 3  # beyond this the sympy derivation can take minutes: use newton_euler
 
 
 def lagrange(arm):
     """The Lagrangian dynamic model of ``arm`` (a :class:`Model`); needs the robot file's [dynamics] section.
 
-    The derivation is symbolic (seconds for up to three or four joints); a six-joint arm is refused with a
+    The derivation is symbolic (seconds for up to three joints); an arm with more joints is refused with a
     ValueError that points to :func:`newton_euler`, which computes its inverse dynamics numerically.
     """
     phys = physical(arm)

@@ -61,12 +61,8 @@ def equivalent(arm, q1, q2, tol=1e-9):
     """True where two configurations are the same posture: revolute joints equal modulo 2π, prismatic equal."""
     q1, q2 = arm.check_q(q1, "q1"), arm.check_q(q2, "q2")
     revolute = np.array([link.revolute for link in arm.links])
-    d = np.where(revolute, np.abs(_wrap(q1 - q2)), np.abs(q1 - q2))
+    d = np.where(revolute, np.abs(ori.wrap(q1 - q2)), np.abs(q1 - q2))
     return np.all(d <= tol, axis=-1)
-
-
-def _wrap(a):
-    return np.pi - np.mod(np.pi - np.asarray(a, dtype=float), 2 * np.pi)
 
 
 def _solutions(arm, joint_values, labels, limits):
@@ -74,7 +70,7 @@ def _solutions(arm, joint_values, labels, limits):
     values = np.atleast_2d(np.asarray(joint_values, dtype=float))
     offsets = np.array([link.theta if link.revolute else link.d for link in arm.links])
     revolute = np.array([link.revolute for link in arm.links])
-    q = np.where(revolute, _wrap(values - offsets), values - offsets)
+    q = np.where(revolute, ori.wrap(values - offsets), values - offsets)
     sols = Solutions(q, tuple(labels))
     return within_limits(arm, sols) if limits else sols
 
@@ -132,6 +128,10 @@ def _in_base(arm, p):
 
 def _two_r(x, y, a1, a2, what, names=("a1", "a2")):
     """Both solutions (ϑ1, ϑ2) of the two-link planar arm reaching (x, y), eq. (2.83)–(2.86): rows s2 ≥ 0, s2 ≤ 0."""
+    if not (a1 > 0 and a2 > 0):
+        raise ValueError(f"the closed form needs link lengths {names[0]}, {names[1]} > 0; got {a1:.4g}, {a2:.4g}")
+    if not (np.isfinite(x) and np.isfinite(y)):
+        raise ValueError(f"{what} must be finite")
     r2 = x * x + y * y
     c2 = (r2 - a1 * a1 - a2 * a2) / (2 * a1 * a2)
     if abs(c2) > 1 + BOUNDARY_TOL:
@@ -157,16 +157,25 @@ def _two_r(x, y, a1, a2, what, names=("a1", "a2")):
 _ELBOW = ("elbow down", "elbow up")  # s2 > 0 is the elbow-down posture (book 2.12.1)
 
 
+def _base_yaw(arm, solver):
+    """The base rotation of a planar arm about the vertical (its base z must be the world's z)."""
+    if not np.allclose(arm.base[:3, 2], [0.0, 0.0, 1.0]):
+        raise ValueError(f"ik.{solver} needs a base whose z axis is vertical (the arm's plane of motion is x-y)")
+    return float(np.arctan2(arm.base[1, 0], arm.base[0, 0]))
+
+
 def _planar(arm, p, solver, n):
-    """Target of a planar arm: x, y in frame 0, checking that a 3-D target is in the arm's plane."""
+    """Target of a planar arm: x, y in frame 0 (base undone), checking that a 3-D target is in the arm's plane."""
     p = np.asarray(p, dtype=float)
     if p.shape not in ((2,), (3,)):
         raise ValueError(f"ik.{solver} takes p = [p_x, p_y] (or [p_x, p_y, p_z]); got shape {p.shape}")
-    if p.shape == (3,):
-        p = _in_base(arm, p)
-        z = sum(link.d for link in arm.links[:n])
-        if not np.isclose(p[2], z, atol=1e-9):
-            raise ValueError(f"{arm.label} moves in the plane z = {z:.4g}; the target has z = {p[2]:.4g}")
+    _base_yaw(arm, solver)
+    z = sum(link.d for link in arm.links[:n])
+    if p.shape == (2,):  # a point of the plane of motion, x and y in the world (base b) frame
+        p = np.r_[p, arm.base[2, 3] + z]
+    p = _in_base(arm, p)
+    if not np.isclose(p[2], z, atol=1e-9):
+        raise ValueError(f"{arm.label} moves in the plane z = {z:.4g}; the target has z = {p[2]:.4g}")
     return p[0], p[1]
 
 
@@ -183,7 +192,8 @@ def three_link_planar(arm, x, limits=False):
     _require(arm, "three_link_planar", "RRR", alpha=(0.0, 0.0, 0.0))
     x = vectors(x, 3, "x = [p_x, p_y, φ]")
     a1, a2, a3 = (link.a for link in arm.links)
-    phi = x[2]
+    phi = x[2] - _base_yaw(arm, "three_link_planar")
+    x = np.r_[_planar(arm, x[:2], "three_link_planar", 3), phi]
     pw = x[:2] - a3 * np.array([np.cos(phi), np.sin(phi)])
     what = f"the wrist point p_W = p − a3 [cos φ, sin φ] = [{pw[0]:.4g}, {pw[1]:.4g}] (for φ = {phi:.4g})"
     t12 = _two_r(pw[0], pw[1], a1, a2, what)
@@ -243,7 +253,7 @@ def anthropomorphic_spherical_wrist(arm, T, limits=False):
     """The eight solutions of the anthropomorphic arm with spherical wrist for the pose T, by kinematic
     decoupling (Sec. 2.12.2): p_W = p_e − d6 a_e gives ϑ1, ϑ2, ϑ3; then R_6^3 = R_3^0ᵀ R_e gives ϑ4, ϑ5, ϑ6."""
     _require(arm, "anthropomorphic_spherical_wrist", "RRRRRR", alpha=(np.pi / 2, 0.0, np.pi / 2) + _WRIST_ALPHA,
-             a=(0.0, None, 0.0, 0.0, 0.0, 0.0), d=(0.0, 0.0, 0.0, None, 0.0, None))
+             a=(0.0, None, 0.0, 0.0, 0.0, 0.0), d=(0.0, 0.0, 0.0, None, 0.0, None), tool_free=False)
     T = transforms.check(T, "T")
     T0 = transforms.inverse(arm.base) @ T @ transforms.inverse(arm.tool)
     a2, d4, d6 = arm.links[1].a, arm.links[3].d, arm.links[5].d
@@ -264,6 +274,7 @@ def scara(arm, p, phi, limits=False):
     """Both postures of the SCARA (exercise Case 2) for the position p and the rotation φ about the vertical."""
     _require(arm, "scara", "RRPR", alpha=(0.0, np.pi, 0.0, 0.0), a=(None, None, 0.0, 0.0))
     p = _in_base(arm, vectors(p, 3, "p"))
+    phi = phi - _base_yaw(arm, "scara")
     a1, a2 = arm.links[0].a, arm.links[1].a
     h = arm.links[0].d + arm.links[1].d
     d3 = h - arm.links[3].d - p[2]  # p_z = h − d3 − d4

@@ -104,7 +104,8 @@ def _closest_on_segments(points, c):
 def obstacle(arm, center, radius=0.0):
     """Distance of the links from a spherical (circular) obstacle, w(q) = min_i dist(c, link_i) − radius.
 
-    The links are the segments between consecutive frame origins (``arm.points``). The gradient is exact:
+    The links are the segments between consecutive points of ``arm.points`` (the frame origins, then the
+    end-effector: a tool counts as part of the last link). The gradient is exact:
     at the closest point x* = o_i + λ (o_{i+1} − o_i), ∂w/∂q = (x* − c)ᵀ/‖x* − c‖ ((1 − λ) J_{o_i} + λ J_{o_{i+1}}).
     """
     c = np.asarray(center, dtype=float)
@@ -113,20 +114,20 @@ def obstacle(arm, center, radius=0.0):
         raise ValueError(f"center must be a point [x, y] or [x, y, z]; got {center!r}")
 
     def value(q):
-        pts = arm.points(q)[..., :-1, :dim]
-        return _closest_on_segments(pts, c)[0] - radius
+        return _closest_on_segments(arm.points(q)[..., :dim], c)[0] - radius
 
     def gradient(q):
         q = arm.check_q(q)
         frames = arm.fkine_all(q)
-        o, z = frames[..., :3, 3], frames[..., :3, 2]
+        z = frames[..., :3, 2]
+        o = arm.points(q)  # o_0 … o_n and the end-effector (a point of link n)
         d, i, lam = _closest_on_segments(o[..., :dim], c)
         revolute = np.array([link.revolute for link in arm.links])
         # J_{o_k} column j (j < k): z_j × (o_k − o_j) for a revolute joint, z_j for a prismatic one
         ok = lambda k: np.take_along_axis(o, k[..., None, None], -2)[..., 0, :]  # noqa: E731
         x = (1 - lam)[..., None] * ok(i) + lam[..., None] * ok(i + 1)
         j = np.arange(arm.n)
-        zj, oj = z[..., :-1, :], o[..., :-1, :]
+        zj, oj = z[..., :-1, :], o[..., : arm.n, :]  # the joint axes z_0 … z_{n-1} and their origins
         cols_a = np.where(revolute[:, None], np.cross(zj, ok(i)[..., None, :] - oj), zj)
         cols_b = np.where(revolute[:, None], np.cross(zj, ok(i + 1)[..., None, :] - oj), zj)
         Jx = ((1 - lam)[..., None, None] * cols_a * (j < i[..., None])[..., None]

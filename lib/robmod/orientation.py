@@ -103,9 +103,9 @@ def compose(*Rs, frame="current"):
     return product([rotations(R, f"R{i + 1}") for i, R in enumerate(Rs)], frame)
 
 
-def _wrap(angle):
-    """Angles wrapped to (−π, π]."""
-    return np.pi - np.mod(np.pi - angle, 2 * np.pi)
+def wrap(angle):
+    """Angles wrapped to (−π, π]: ``wrap(3 * np.pi / 2)`` is −π/2."""
+    return np.pi - np.mod(np.pi - np.asarray(angle, dtype=float), 2 * np.pi)
 
 
 def _warn_singular(mask, what):
@@ -152,7 +152,7 @@ def zyz_unchecked(R, branch="positive"):
     if branch == "negative":
         shift = np.where(singular, 0.0, np.pi)
         phi, theta, psi = phi + shift, 0.0 - theta, psi + shift
-    return np.stack([_wrap(phi), theta, _wrap(psi)], axis=-1), singular
+    return np.stack([wrap(phi), theta, wrap(psi)], axis=-1), singular
 
 
 def rpy_to_rot(phi):
@@ -184,7 +184,7 @@ def rot_to_rpy(R, branch="positive"):
     if branch == "negative":
         shift = np.where(singular, 0.0, np.pi)
         phi, theta, psi = phi + shift, np.where(singular, theta, np.pi - theta), psi + shift
-    return np.stack([_wrap(phi), _wrap(theta), _wrap(psi)], axis=-1)
+    return np.stack([wrap(phi), wrap(theta), wrap(psi)], axis=-1)
 
 
 def _unit_axis(r):

@@ -39,8 +39,7 @@ def pinocchio_model(arm, with_dynamics=None):
     for i, link in enumerate(arm.links):
         joint = pin.JointModelRZ() if link.revolute else pin.JointModelPZ()
         jid = model.addJoint(parent, joint, pin.SE3(placement[:3, :3], placement[:3, 3]), f"joint{i + 1}")
-        M = _dh_constant(link) if link.revolute else _dh_constant(type(link)(a=link.a, alpha=link.alpha,
-                                                                            d=link.d, theta=link.theta))
+        M = _dh_constant(link)
         if phys is not None:
             R, p = M[:3, :3], M[:3, 3]
             body = pin.Inertia(float(phys.mass[i]), R @ phys.com[i] + p, R @ phys.inertia[i] @ R.T)

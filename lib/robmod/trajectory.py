@@ -174,6 +174,8 @@ def segment(p0, p1, timing):
     p0, p1 = np.asarray(p0, dtype=float), np.asarray(p1, dtype=float)
     if p0.shape != p1.shape or p0.ndim != 1:
         raise ValueError(f"p0 and p1 must be points of the same dimension; got shapes {p0.shape}, {p1.shape}")
+    if timing.L == 0:
+        raise ValueError("a segment needs a timing law with L ≠ 0 (use traj.constant for a point)")
     d = (p1 - p0) / timing.L
     return Reference(x=lambda t: p0 + np.multiply.outer(timing.s(t), d),
                      xdot=lambda t: np.multiply.outer(timing.sdot(t), d),
