@@ -214,6 +214,51 @@ def _inverse(G, t, q, arm, what):
     return Ginv
 
 
+def _check_run(arm, tk, scheme, q, T, dt, secondary, k0, damping):
+    """The combinations of arguments that cannot run, each refused with the reason."""
+    m, n = tk.m, arm.n
+    if q.ndim != 1:
+        raise ValueError(f"q0 must be one configuration of {n} joints; got shape {q.shape}")
+    if not (T > 0 and dt > 0 and dt <= T):
+        raise ValueError(f"need 0 < dt ≤ T; got T = {T}, dt = {dt}")
+    if scheme in ("inverse", "second_order") and m != n:
+        raise ValueError(f"scheme '{scheme}' needs a square J_A (m = n); task '{tk.name}' has m = {m}, the arm n = "
+                         f"{n}: use 'pseudo_inverse' (or 'transpose', 'dls') for a redundant arm")
+    if m > n:
+        raise ValueError(f"task '{tk.name}' has m = {m} > n = {n} joints: the arm cannot follow it")
+    if secondary is not None and (scheme != "pseudo_inverse" or not k0 > 0):
+        raise ValueError("a secondary objective needs scheme='pseudo_inverse' and k0 > 0 "
+                         f"(got scheme={scheme!r}, k0={k0})")
+    if scheme == "second_order" and tk.orientation_error in ("angle_axis", "quaternion"):
+        raise ValueError("scheme 'second_order' works with an analytical Jacobian: use orientation_error='euler_zyz'")
+    if scheme == "dls" and not damping > 0:
+        raise ValueError(f"the damping factor must be positive; got {damping}")
+
+
+def _first_order(scheme, JA, u, Ke, damping, secondary, k0, t, q, arm):
+    """q̇ of a first-order scheme: J_Aᵀ K e, J_A* u (DLS), J_A⁻¹ u, or J_A† u + (I − J_A†J_A) k₀ ∇w."""
+    if scheme == "transpose":
+        return JA.T @ Ke
+    if scheme == "dls":
+        return dk.dls(JA, damping) @ u
+    if JA.shape[0] == JA.shape[1]:
+        return _inverse(JA, t, q, arm, "J_A") @ u
+    Jp = JA.T @ _inverse(JA @ JA.T, t, q, arm, "J_A J_Aᵀ")
+    if secondary is None:
+        return Jp @ u
+    g = secondary.gradient(q)
+    return Jp @ u + k0 * (g - Jp @ (JA @ g))
+
+
+def _check_step(qd, dt, t):
+    """Stop a run whose Euler step has blown up, with the reason (the gain is too high for Δt)."""
+    step = np.abs(qd).max() * dt
+    if not step < 1e3:  # a step of a thousand radians (or metres), or no number at all
+        raise ValueError(f"the CLIK diverged at t = {t:.4f} s (|q̇| Δt = {step:.3g}): the Euler step Δt = {dt} is "
+                         "too long for the gain K (for the transpose, Δt λ_max(J Jᵀ K) must stay below 2): "
+                         "lower K or Δt")
+
+
 def simulate(arm, ref, q0, scheme="inverse", task=None, K=None, T=4.0, dt=1e-3, secondary=None, k0=0.0,
              orientation_error="euler_zyz", KD=None, damping=0.1, fast=True):
     """Run a CLIK scheme (book 3.7) from q0 along the reference ``ref`` for 0 ≤ t ≤ T: a :class:`Result`.
@@ -229,23 +274,8 @@ def simulate(arm, ref, q0, scheme="inverse", task=None, K=None, T=4.0, dt=1e-3, 
         choice(orientation_error, ORIENTATION_ERRORS, "orientation_error")
     tk = _Task(task, orientation_error)
     q = arm.check_q(q0, "q0").copy()
-    if q.ndim != 1:
-        raise ValueError(f"q0 must be one configuration of {arm.n} joints; got shape {q.shape}")
-    if not (T > 0 and dt > 0 and dt <= T):
-        raise ValueError(f"need 0 < dt ≤ T; got T = {T}, dt = {dt}")
+    _check_run(arm, tk, scheme, q, T, dt, secondary, k0, damping)
     m, n = tk.m, arm.n
-    if scheme in ("inverse", "second_order") and m != n:
-        raise ValueError(f"scheme '{scheme}' needs a square J_A (m = n); task '{task}' has m = {m}, the arm n = {n}: "
-                         "use 'pseudo_inverse' (or 'transpose', 'dls') for a redundant arm")
-    if m > n:
-        raise ValueError(f"task '{task}' has m = {m} > n = {n} joints: the arm cannot follow it")
-    if secondary is not None and (scheme != "pseudo_inverse" or not k0 > 0):
-        raise ValueError("a secondary objective needs scheme='pseudo_inverse' and k0 > 0 "
-                         f"(got scheme={scheme!r}, k0={k0})")
-    if scheme == "second_order" and tk.orientation_error in ("angle_axis", "quaternion"):
-        raise ValueError("scheme 'second_order' works with an analytical Jacobian: use orientation_error='euler_zyz'")
-    if scheme == "dls" and not damping > 0:
-        raise ValueError(f"the damping factor must be positive; got {damping}")
     K = _gain(np.diag([1.0] * m) if K is None else K, m, "K")
     KD = _gain(2 * np.sqrt(np.diag(K)) if KD is None else KD, m, "KD") if scheme == "second_order" else None
 
@@ -272,31 +302,15 @@ def simulate(arm, ref, q0, scheme="inverse", task=None, K=None, T=4.0, dt=1e-3, 
             Te, J = kin(q)
             x = tk.measure(Te, xd_all[k])
             e, JA, u = tk.errors(k, Te, J, x, xd_all[k], xdot_all[k], K, feedback)
-            if scheme == "transpose":
-                qd = JA.T @ (K @ e)
-            elif scheme == "dls":
-                qd = dk.dls(JA, damping) @ u
-            elif scheme == "second_order":
-                JAinv = _inverse(JA, t[k], q, arm, "J_A")
-                h = 1e-6
+            if scheme == "second_order":
+                h = 1e-6  # J̇_A q̇ by a directional difference of J_A(q ± h q̇), with φ_e taken there
                 Jp, Jm = (tk.errors(k, Ts, Js, tk.measure(Ts, xd_all[k]), xd_all[k], xdot_all[k], K, False)[1]
-                          for Ts, Js in (kin(q + h * qd), kin(q - h * qd)))  # J_A along q ± h q̇, with φ_e there
-                Jdot_qd = (Jp - Jm) @ qd / (2 * h)
+                          for Ts, Js in (kin(q + h * qd), kin(q - h * qd)))
                 edot = xdot_all[k] - JA @ qd
-                qdd = JAinv @ (xddot_all[k] + KD @ edot + K @ e - Jdot_qd)
-            elif m == n:
-                qd = _inverse(JA, t[k], q, arm, "J_A") @ u
+                qdd = _inverse(JA, t[k], q, arm, "J_A") @ (xddot_all[k] + KD @ edot + K @ e - (Jp - Jm) @ qd / (2 * h))
             else:
-                Jp = JA.T @ _inverse(JA @ JA.T, t[k], q, arm, "J_A J_Aᵀ")
-                qd = Jp @ u
-                if secondary is not None:
-                    g = secondary.gradient(q)
-                    qd = qd + k0 * (g - Jp @ (JA @ g))
-            step = np.abs(qd).max() * dt
-            if not step < 1e3:  # a step of a thousand radians (or metres), or no number at all
-                raise ValueError(f"the CLIK diverged at t = {t[k]:.4f} s (|q̇| Δt = {step:.3g}): the Euler step "
-                                 f"Δt = {dt} is too long for the gain K (for the transpose, Δt λ_max(J Jᵀ K) must stay "
-                                 "below 2): lower K or Δt")
+                qd = _first_order(scheme, JA, u, K @ e, damping, secondary, k0, t[k], q, arm)
+            _check_step(qd, dt, t[k])
             Q[k], QD[k], X[k], E[k] = q, qd, x, e
             if tk.pose:
                 Rs[k] = Te[:3, :3]
