@@ -46,3 +46,9 @@ def test_every_chapter_is_stored_executed():
         counts = [c["execution_count"] for c in code]
         assert None not in counts, f"{path.name}: cells without a stored execution"
         assert counts == sorted(counts), f"{path.name}: not executed top to bottom in one run"
+
+
+def test_the_readme_example_runs():
+    text = (ROOT / "README.md").read_text(encoding="utf-8")
+    code = re.search(r"```python\n(.*?)```", text, flags=re.S).group(1)
+    exec(compile(code, "README.md", "exec"), {})
