@@ -40,17 +40,23 @@ SYMBOLIC = [n for n in WITH_DYNAMICS if len(robots.read(n)["links"]) <= dynamics
 
 @pytest.mark.parametrize("name", WITH_DYNAMICS)
 def test_newton_euler_agrees(name):
-    """robmod's numeric recursion against Pinocchio's RNEA, including the PUMA 560."""
+    """robmod's numeric recursion against Pinocchio (τ, B column by column, g), including the PUMA 560."""
     arm = without_rotors(name)
     model = peers.pinocchio_model(arm)
     data, rng = model.createData(), np.random.default_rng(24)
-    worst = 0.0
+    phys = dynamics.physical(arm)
+    worst = np.zeros(3)
     for q in arm.random_q(SAMPLES // 4, seed=25):
         qd, qdd = rng.normal(size=arm.n), rng.normal(size=arm.n)
-        tau = dynamics.newton_euler(arm, q, qd, qdd)
-        friction = dynamics.physical(arm).viscous * qd + dynamics.physical(arm).coulomb * np.sign(qd)
-        worst = max(worst, np.abs(pin.rnea(model, data, q, qd, qdd) - (tau - friction)).max())
-    assert worst < 1e-10, worst
+        tau = dynamics.newton_euler(arm, q, qd, qdd, phys) - phys.viscous * qd - phys.coulomb * np.sign(qd)
+        zero = np.zeros(arm.n)
+        g = dynamics.newton_euler(arm, q, zero, zero, phys)  # g(q): at rest
+        B = np.column_stack([dynamics.newton_euler(arm, q, zero, e, phys) - g for e in np.eye(arm.n)])  # B e_i
+        B_pin = pin.crba(model, data, q)
+        worst = np.maximum(worst, [np.abs(pin.rnea(model, data, q, qd, qdd) - tau).max(),
+                                   np.abs(np.triu(B_pin) + np.triu(B_pin, 1).T - B).max(),
+                                   np.abs(pin.computeGeneralizedGravity(model, data, q) - g).max()])
+    assert np.all(worst < 1e-10), worst
 
 
 @pytest.mark.parametrize("name", SYMBOLIC)
