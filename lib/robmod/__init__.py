@@ -13,7 +13,8 @@ import importlib
 
 __version__ = "0.1.0"
 
-_SUBMODULES = ("arm", "errors", "orientation", "plot", "robots", "symbolic", "transforms", "widgets")
+_SUBMODULES = ("arm", "clik", "differential", "dynamics", "errors", "exercises", "ik", "objectives", "orientation",
+               "peers", "plot", "robots", "statics", "symbolic", "trajectory", "transforms", "widgets")
 __all__ = list(_SUBMODULES)
 
 
