@@ -216,3 +216,36 @@ def clik_gain(K, m):
         return _wrong("K", f"your CLIK diverges: the gain matrix must be positive definite (ė = −K e); its smallest "
                            f"eigenvalue is {np.min(eig):.4g}.")
     return _right("K")
+
+
+def student_versions(out_dir, notebooks=None):
+    """Write the student version of each chapter to ``out_dir``: solutions cleared by nbgrader's ClearSolutions
+    (standalone, no database), outputs cleared. Returns the paths written. Run: ``python -m robmod.exercises OUT``."""
+    from pathlib import Path
+
+    import nbformat
+    from nbconvert.preprocessors import ClearOutputPreprocessor
+    from nbgrader.preprocessors import ClearSolutions
+
+    root = Path(__file__).resolve().parents[2]
+    paths = [Path(p) for p in notebooks] if notebooks else sorted((root / "notebooks").glob("*.ipynb"))
+    out = Path(out_dir)
+    out.mkdir(parents=True, exist_ok=True)
+    written = []
+    for path in paths:
+        nb = nbformat.read(path, as_version=4)
+        nb, _ = ClearSolutions(enforce_metadata=False).preprocess(nb, {})
+        nb, _ = ClearOutputPreprocessor().preprocess(nb, {})
+        target = out / path.name
+        nbformat.write(nb, target)
+        written.append(target)
+    return written
+
+
+if __name__ == "__main__":
+    import sys
+
+    if len(sys.argv) < 2:
+        sys.exit("usage: python -m robmod.exercises OUT_DIR [NOTEBOOK ...]  (default: every chapter in notebooks/)")
+    for written in student_versions(sys.argv[1], sys.argv[2:]):
+        print(written)

@@ -1,0 +1,84 @@
+"""Lecture mode in a real browser: JupyterLab on loopback, headless Chromium driven by Playwright, chapter 00 run,
+a joint slider moved — the printed pose and the figure must change.
+
+Skipped, with the reason, where Chromium (Debian's ``chromium``) or Playwright is missing; ``.ci/run`` installs both.
+"""
+
+import shutil
+import socket
+import subprocess
+import sys
+import time
+from pathlib import Path
+
+import pytest
+
+ROOT = Path(__file__).resolve().parents[1]
+CHROMIUM = shutil.which("chromium")
+sync_api = pytest.importorskip("playwright.sync_api", reason="Playwright is not installed (pip install playwright)")
+if CHROMIUM is None:
+    pytest.skip("Chromium is not installed (apt-get install chromium)", allow_module_level=True)
+
+FLAGS = ["--no-sandbox", "--disable-gpu", "--disable-quic", "--no-first-run", "--disable-background-networking",
+         "--disable-component-update", "--disable-sync"]
+
+
+def free_port():
+    with socket.socket() as s:
+        s.bind(("127.0.0.1", 0))
+        return s.getsockname()[1]
+
+
+@pytest.fixture
+def lab(tmp_path):
+    """JupyterLab serving a copy of chapter 00 (the repository's file is not touched), on loopback only."""
+    shutil.copy(ROOT / "notebooks" / "00_introduction.ipynb", tmp_path)
+    settings = tmp_path / "settings" / "@jupyterlab" / "notebook-extension"
+    settings.mkdir(parents=True)
+    (settings / "tracker.jupyterlab-settings").write_text('{"windowingMode": "none"}')  # render every cell
+    port, token = free_port(), "robmod-browser-test"
+    server = subprocess.Popen([sys.executable, "-m", "jupyter", "lab", "--no-browser", "--allow-root", "--ip=127.0.0.1",
+                               f"--port={port}", f"--ServerApp.token={token}", f"--ServerApp.root_dir={tmp_path}",
+                               f"--LabApp.user_settings_dir={tmp_path / 'settings'}",
+                               f"--LabApp.workspaces_dir={tmp_path / 'workspaces'}"],
+                              stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
+    try:
+        for _ in range(120):
+            try:
+                socket.create_connection(("127.0.0.1", port), 1).close()
+                break
+            except OSError:
+                time.sleep(0.5)
+        yield f"http://127.0.0.1:{port}/lab/tree/00_introduction.ipynb?token={token}"
+    finally:
+        server.terminate()
+        server.wait(20)
+
+
+def test_a_slider_moves_the_arm_and_updates_the_pose(lab, tmp_path):
+    with sync_api.sync_playwright() as p:
+        browser = p.chromium.launch(executable_path=CHROMIUM, args=FLAGS)
+        page = browser.new_page(viewport={"width": 1400, "height": 1000})
+        page.goto(lab)
+        page.wait_for_selector(".jp-Notebook", timeout=120_000)
+        page.get_by_text("Kernel status: Idle").first.wait_for(state="attached", timeout=120_000)  # the kernel is up
+        time.sleep(2)
+        page.get_by_role("menuitem", name="Run").click()
+        page.get_by_text("Run All Cells", exact=True).click()
+        numbers = page.locator(".widget-html", has_text="T_e(q)").first
+        numbers.wait_for(timeout=180_000)
+        tool = page.locator(".widget-vbox", has=numbers).first
+        figure = tool.locator("img").first
+        figure.wait_for(timeout=60_000)
+        before_text, before_png = numbers.inner_text(), figure.get_attribute("src")
+        page.locator(".widget-slider .noUi-handle").first.focus()
+        for _ in range(20):
+            page.keyboard.press("ArrowRight")
+        deadline = time.time() + 60
+        while time.time() < deadline and numbers.inner_text() == before_text:
+            time.sleep(0.5)
+        tool.screenshot(path=str(tmp_path / "lecture_widget.png"))
+        after_text, after_png = numbers.inner_text(), figure.get_attribute("src")
+        browser.close()
+    assert after_text != before_text, "the printed pose did not change when the slider moved"
+    assert after_png != before_png, "the figure was not redrawn when the slider moved"
