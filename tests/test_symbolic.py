@@ -90,3 +90,13 @@ def test_sympy_elementary_rotations_and_skew_match_the_numeric_ones():
     w = sp.Matrix(sp.symbols("w_x w_y w_z"))
     p = sp.Matrix(sp.symbols("p_x p_y p_z"))
     assert sp.expand(symbolic.skew(w) * p - w.cross(p)) == sp.zeros(3, 1)
+
+
+def test_show_displays_the_slides_shorthand(monkeypatch):
+    import IPython.display
+
+    shown = []
+    monkeypatch.setattr(IPython.display, "display", shown.append)
+    t1 = symbolic.joint_symbols(robots.load("two_link_planar"))[0]
+    symbolic.show("x", sp.cos(t1) * sp.Symbol("k"), names={sp.Symbol("k"): sp.Symbol("m")})
+    assert shown[0].data == "x = c_{1} m"

@@ -226,6 +226,13 @@ def latex(expr):
     return sp.latex(expr, symbol_names=names)
 
 
+def show(name, expr, names=None):
+    """Display ``name = expr`` as LaTeX in the slides' shorthand (in a notebook); ``names`` renames symbols first."""
+    from IPython.display import Math, display
+
+    display(Math(name + " = " + latex(sp.sympify(expr).xreplace(names or {}))))
+
+
 def numeric(expr, arm, q):
     """Value of a symbolic expression at configuration ``q`` with the arm's parameter values (for checks)."""
     q = arm.check_q(q)
@@ -238,4 +245,4 @@ def numeric(expr, arm, q):
 
 __all__ = ["base", "compact", "compile_kinematics", "dh_matrices", "dh_matrix", "equal", "fkine", "frames",
            "from_compact", "jacobian", "joint_symbols", "latex", "numeric", "parameter_symbols", "rotx", "roty", "rotz",
-           "simplify", "skew", "tool"]
+           "show", "simplify", "skew", "tool"]
