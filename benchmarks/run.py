@@ -1,7 +1,8 @@
 """robmod against its peer (Pinocchio) on the same machine, side by side, with ratios; and the notebooks' wall time.
 
-Prints a table; asserts nothing. Run: python benchmarks/run.py  (needs requirements-crosscheck.txt; --quick skips
-the notebooks). The ratio is robmod's time over the peer's: below 1, robmod is faster.
+Prints a table; asserts nothing. Run: python benchmarks/run.py  (Pinocchio from requirements-crosscheck.txt; without it
+its rows are skipped and said so; --quick skips the notebooks). The ratio is the peer's time over robmod's: above 1,
+robmod is faster. The CLIK targets (issue 12): ≥ 8× the plain numpy DH loop and ≥ 2× the Pinocchio-driven loop.
 """
 
 import glob
@@ -12,7 +13,8 @@ import timeit
 
 import numpy as np
 
-from robmod import clik, dynamics, peers, robots, symbolic
+from robmod import clik, dynamics, peers, robots
+from robmod import orientation as ori
 from robmod import trajectory as traj
 
 PI = np.pi
@@ -37,23 +39,97 @@ def comparison_reference():
     return traj.Reference(x=x, xdot=xd)
 
 
-def pinocchio_clik(pin, model, ref, q0, K, T=4.0, dt=1e-3):
-    """The same closed-loop inverse-Jacobian scheme with Pinocchio's kinematics, in a Python loop."""
-    data, tool = model.createData(), model.getFrameId("tool")
+def three_link_loop(kinematics, ref, q0, K, T=4.0, dt=1e-3):
+    """The slides' closed-loop inverse-Jacobian scheme in a plain Python loop, for any kinematics f(q) → (T_e, J)."""
     t = np.arange(int(round(T / dt)) + 1) * dt
     xd, xdot, _ = ref.sample(t)
     q = np.array(q0, dtype=float)
     for k in range(len(t)):
-        J = pin.computeFrameJacobian(model, data, q, tool, pin.ReferenceFrame.LOCAL_WORLD_ALIGNED)
-        M = data.oMf[tool]
-        x = np.array([M.translation[0], M.translation[1], np.arctan2(M.rotation[1, 0], M.rotation[0, 0])])
+        Te, J = kinematics(q)
+        x = np.array([Te[0, 3], Te[1, 3], np.arctan2(Te[1, 0], Te[0, 0])])
         e = xd[k] - x
         e[2] = (e[2] + PI) % (2 * PI) - PI
         q = q + np.linalg.solve(J[[0, 1, 5]], xdot[k] + K @ e) * dt
     return q
 
 
+def quaternion_loop(kinematics, quaternion, p_d, Q_d, q0, K, T=4.0, dt=1e-3):
+    """A 6-D set-point by the inverse Jacobian with the quaternion error (eq. 3.91), in a plain Python loop."""
+    q, eta_d, eps_d = np.array(q0, dtype=float), Q_d[0], Q_d[1:]
+    for _ in range(int(round(T / dt)) + 1):
+        Te, J = kinematics(q)
+        Q_e = quaternion(Te)
+        if Q_e @ Q_d < 0:
+            Q_e = -Q_e
+        e_o = Q_e[0] * eps_d - eta_d * Q_e[1:] - np.cross(eps_d, Q_e[1:])
+        q = q + np.linalg.solve(J, K @ np.r_[p_d - Te[:3, 3], e_o]) * dt
+    return q
+
+
+def numpy_kinematics(arm):
+    """robmod's numpy DH chain: what a plain loop written in a notebook would call."""
+    return lambda q: (arm.fkine(q), arm.jacobian(q))
+
+
+def pinocchio_kinematics(pin, arm):
+    """Pinocchio's frame placement and Jacobian (LOCAL_WORLD_ALIGNED: the base-frame geometric Jacobian)."""
+    model = peers.pinocchio_model(arm, with_dynamics=False)
+    data, tool = model.createData(), model.getFrameId("tool")
+
+    def kinematics(q):
+        J = pin.computeFrameJacobian(model, data, q, tool, pin.ReferenceFrame.LOCAL_WORLD_ALIGNED)
+        return data.oMf[tool].homogeneous, J
+    return kinematics
+
+
+def pinocchio_quaternion(pin):
+    """Pinocchio's (Eigen's) rotation → quaternion, scalar first."""
+    def quaternion(Te):
+        Q = pin.Quaternion(Te[:3, :3])
+        return np.array([Q.w, Q.x, Q.y, Q.z])
+    return quaternion
+
+
+def clik_rows(pin):
+    """The two runs the live gain sliders need fast, each against a plain numpy DH loop and a Pinocchio-driven loop."""
+    arm = robots.load("three_link_planar")
+    K = np.diag([500.0, 500.0, 100.0])
+    ref, q0 = comparison_reference(), [PI, -PI / 2, -PI / 2]
+    clik.simulate(arm, ref, q0, "inverse", "planar_pose", K, T=0.01)  # generate the code once
+    ours = best(lambda: clik.simulate(arm, ref, q0, "inverse", "planar_pose", K), 1, 5)
+    res = clik.simulate(arm, ref, q0, "inverse", "planar_pose", K)
+    final = res.q[-1] + res.qdot[-1] * 1e-3  # the plain loops below take one more Euler step after t = T
+    others = {"plain numpy DH loop": numpy_kinematics(arm)}
+    if pin is not None:
+        others["Pinocchio-driven loop"] = pinocchio_kinematics(pin, arm)
+    for name, kin in others.items():
+        assert np.allclose(three_link_loop(kin, ref, q0, K), final, atol=1e-9), name  # the same algorithm
+        yield f"CLIK three-link comparison, 4000 steps / {name}", ours, best(
+            lambda kin=kin: three_link_loop(kin, ref, q0, K), 1, 3)
+    arm6 = robots.load("anthropomorphic_spherical_wrist")
+    q6 = np.array([0.2, 0.5, -0.3, 0.4, 0.8, 0.1])
+    p_d, phi_d = arm6.fkine(q6)[:3, 3], np.array([0.0, 0.8, 0.0])
+    target, Q_d = np.r_[p_d, phi_d], ori.rot_to_quat(ori.euler_zyz_to_rot(phi_d))
+
+    def run6():
+        return clik.simulate(arm6, traj.constant(target), q6, "inverse", "pose", 10.0, orientation_error="quaternion")
+
+    run6()
+    res6 = run6()
+    ours6, final6 = best(run6, 1, 3), res6.q[-1] + res6.qdot[-1] * 1e-3
+    others6 = {"plain numpy DH loop": (numpy_kinematics(arm6), lambda Te: ori.rot_to_quat(Te[:3, :3]))}
+    if pin is not None:
+        others6["Pinocchio-driven loop"] = (pinocchio_kinematics(pin, arm6), pinocchio_quaternion(pin))
+    for name, (kin, quat) in others6.items():
+        assert np.allclose(quaternion_loop(kin, quat, p_d, Q_d, q6, 10.0 * np.eye(6)), final6, atol=1e-9), name
+        yield f"CLIK 6-DOF quaternion set-point, 4000 steps / {name}", ours6, best(
+            lambda kin=kin, quat=quat: quaternion_loop(kin, quat, p_d, Q_d, q6, 10.0 * np.eye(6)), 1, 3)
+
+
 def rows(pin):
+    yield from clik_rows(pin)
+    if pin is None:
+        return
     puma = robots.load("puma560")
     pm = peers.pinocchio_model(puma, with_dynamics=False)
     pd, tool = pm.createData(), pm.getFrameId("tool")
@@ -64,7 +140,7 @@ def rows(pin):
         pin.framesForwardKinematics(pm, pd, q)
         return pd.oMf[tool].homogeneous
 
-    fast = symbolic.compile_kinematics(puma)
+    fast = puma.compiled()
     yield "import (robmod + load puma560 | pinocchio)", import_time(
         "import robmod; from robmod import robots; robots.load('puma560')"), import_time("import pinocchio")
     yield "fkine PUMA 560, 1 configuration", best(lambda: puma.fkine(q), 2000), best(lambda: pin_fk(q), 2000)
@@ -73,13 +149,6 @@ def rows(pin):
         lambda: pin.computeFrameJacobian(pm, pd, q, tool, pin.ReferenceFrame.LOCAL_WORLD_ALIGNED), 2000)
     yield "fkine PUMA 560, 10,000 configurations", best(lambda: puma.fkine(Q), 3), best(
         lambda: [pin_fk(row) for row in Q], 1, 3)
-    arm = robots.load("three_link_planar")
-    K = np.diag([500.0, 500.0, 100.0])
-    ref, q0 = comparison_reference(), [PI, -PI / 2, -PI / 2]
-    clik.simulate(arm, ref, q0, "inverse", "planar_pose", K, T=0.01)  # generate the code once
-    yield "CLIK three-link comparison, 4000 steps", best(
-        lambda: clik.simulate(arm, ref, q0, "inverse", "planar_pose", K), 1, 3), best(
-        lambda: pinocchio_clik(pin, peers.pinocchio_model(arm, with_dynamics=False), ref, q0, K), 1, 3)
     two = robots.load("two_link_planar", Im1=0.0, Im2=0.0)
     model, pmd = dynamics.lagrange(two), peers.pinocchio_model(two)
     dd = pmd.createData()
@@ -106,14 +175,19 @@ def notebook_rows():
 
 def show(label, ours, peer):
     unit = lambda s: f"{s * 1e6:10.1f} µs" if s < 1e-3 else (f"{s * 1e3:10.1f} ms" if s < 1 else f"{s:10.2f} s ")  # noqa: E731
-    ratio = f"{ours / peer:8.2f}" if peer else "       –"
-    print(f"{label:44s} {unit(ours)}  {unit(peer) if peer else '            –'}  {ratio}")
+    ratio = f"{peer / ours:10.2f}×" if peer else "          –"
+    print(f"{label:62s} {unit(ours)}  {unit(peer) if peer else '            –'}  {ratio}")
 
 
 def main():
-    import pinocchio as pin
-
-    print(f"{'':44s} {'robmod':>13s}  {'pinocchio ' + pin.__version__:>13s}  {'ratio':>8s}")
+    try:
+        import pinocchio as pin
+    except ImportError:
+        pin = None
+        print("pinocchio is not installed (pip install -r requirements-crosscheck.txt): its rows are skipped; "
+              "the CLIK runs are compared with the plain numpy DH loop only\n")
+    peer = f"pinocchio {pin.__version__}" if pin else "none"
+    print(f"{'':62s} {'robmod':>13s}  {'peer':>13s}  {'peer/robmod':>11s}   (Pinocchio: {peer})")
     for row in rows(pin):
         show(*row)
     if "--quick" not in sys.argv:

@@ -185,5 +185,22 @@ def test_bad_links_are_refused():
         SerialArm([])
     with pytest.raises(ValueError, match="tool must be a homogeneous"):
         SerialArm([Link()], tool=np.ones((4, 4)))
-    with pytest.raises(ValueError, match="prismatic joint 1 .* no qlim"):
-        SerialArm([Link(joint="P")]).random_q(3)
+    q = SerialArm([Link(joint="P"), Link()]).random_q(200)  # the one default range: [0, 1] m and [−π, π]
+    assert np.all((q[:, 0] >= 0) & (q[:, 0] <= 1)) and np.all(np.abs(q[:, 1]) <= np.pi)
+
+
+def test_an_arm_does_not_change_and_edits_return_new_arms():
+    arm = robots.load("three_link_planar")
+    with pytest.raises(AttributeError, match="with_tool"):
+        arm.tool = np.eye(4)
+    with pytest.raises(ValueError, match="read-only"):
+        arm.base[0, 3] = 1.0
+    T = np.eye(4)
+    T[0, 3] = 0.2
+    moved = arm.with_tool(T)
+    q = [0.3, -0.2, 0.5]
+    assert np.allclose(moved.fkine(q), arm.fkine(q) @ T)
+    assert np.allclose(arm.with_base(T).fkine(q), T @ arm.fkine(q))
+    shorter = arm.with_parameters(a3=0.3)
+    assert shorter.parameters["a3"] == 0.3 and arm.parameters["a3"] == 0.5
+    assert np.isclose(shorter.fkine([0, 0, 0])[0, 3], 1.3)

@@ -1,11 +1,15 @@
 """clik: each scheme on small cases with known behaviour, the slides' comparison, and clear errors."""
 
+import subprocess
+import sys
+
 import numpy as np
 import pytest
 
-from robmod import clik, objectives, robots
+from robmod import clik, ik, objectives, robots
+from robmod import orientation as ori
 from robmod import trajectory as traj
-from robmod.errors import KinematicSingularityWarning, SingularityError
+from robmod.errors import ConvergenceWarning, DivergenceError, KinematicSingularityWarning, SingularityError
 
 PI = np.pi
 THREE = robots.load("three_link_planar")
@@ -116,11 +120,13 @@ def test_inverse_refuses_a_singularity_warns_near_one_and_dls_passes_through():
     q0 = np.array([0.3, 0.0])  # stretched: det J = a1 a2 s2 = 0
     p0 = arm.fkine(q0)[:2, 3]
     ref = traj.segment(p0, [1.0, 1.0], traj.sinusoidal(1.0, 1.0))
-    message = r"J_A is singular at t = 0\.0000 s, q = \[0\.3, 0\.0\] \(elbow singularity\)"
+    message = r"J_A⁻¹ does not exist at t = 0\.0000 s, q = \[0\.3, 0\.0\] \(elbow singularity\)"
     with pytest.raises(SingularityError, match=message):
         clik.simulate(arm, ref, q0, "inverse", "planar_position", 50, T=1.0)
-    with pytest.warns(KinematicSingularityWarning, match="close to a singularity"):
+    with pytest.warns(KinematicSingularityWarning, match="close to a singularity"), \
+            pytest.raises(DivergenceError, match="ϑ1 would move by") as stopped:
         clik.simulate(arm, ref, [0.3, 1e-9], "inverse", "planar_position", 50, T=0.01)
+    assert stopped.value.result.q.shape == (1, 2)  # what it computed, up to the last good step
     res = clik.simulate(arm, ref, q0, "dls", "planar_position", 50, T=1.0, damping=0.05)
     assert np.all(np.isfinite(res.q)) and res.position_error[-1] < 1e-2
 
@@ -154,7 +160,11 @@ def test_summary_row():
     (dict(task="xyz"), "task must be one of"),
     (dict(scheme="inverse", task="planar_position", ref=slide_reference(True)), "needs a square J_A"),
     (dict(secondary=objectives.sines_squared(THREE), k0=50), "secondary objective needs scheme='pseudo_inverse'"),
-    (dict(dt=0.0), "need 0 < dt ≤ T"),
+    (dict(dt=0.0), "dt must be a positive, finite number"),
+    (dict(T=np.inf), "T must be a positive, finite number"),
+    (dict(K=np.nan), "K must be finite"),
+    (dict(K=3000.0), r"Euler step is unstable for this gain.*λ_max\(K\) Δt < 2"),
+    (dict(dt=0.03), r"T must be a whole number of steps dt: T/dt = 3.33333; choose dt = T/3"),
 ])
 def test_bad_input_gets_a_clear_error(kwargs, message):
     args = dict(arm=THREE, ref=slide_reference(), q0=Q0, scheme="inverse", task="planar_pose", K=100.0, T=0.1)
@@ -167,7 +177,7 @@ def test_a_diverging_run_is_stopped_with_the_reason():
     arm = robots.load("scara")
     q0 = np.array([0.3, 0.5, 0.5, 0.0])
     target = np.r_[arm.fkine(q0)[:3, 3] + [0.05, 0.05, 0.1], 0.3]
-    with np.errstate(all="ignore"), pytest.raises(ValueError, match="the CLIK diverged at t = .*lower K or Δt"):
+    with np.errstate(all="ignore"), pytest.raises(ValueError, match="the CLIK diverged at t = .*too high for Δt"):
         clik.simulate(arm, traj.constant(target), q0, "transpose", "position_yaw", 5e4, T=1.0, dt=1e-2)
 
 
@@ -196,3 +206,102 @@ def test_a_representation_singularity_is_named_as_such():
         clik.simulate(arm, traj.constant(target), q0, "inverse", "pose", 10.0, T=0.01)
     res = clik.simulate(arm, traj.constant(target), q0, "inverse", "pose", 10.0, T=0.01, orientation_error="quaternion")
     assert np.all(np.isfinite(res.q))
+
+
+# --- issue 11: no silent wrong answers from the CLIK ----------------------------------------------------------
+
+def test_angle_axis_past_half_a_turn_reports_the_true_angle_and_warns():
+    """Item 1: the angle/axis CLIK ended 180° off and reported zero error (e_O = r sin ϑ vanishes at ϑ = π)."""
+    arm = robots.load("anthropomorphic_spherical_wrist")
+    q0 = np.array([.3, -.5, .4, .2, .6, .1])
+    T0 = arm.fkine(q0)
+    Rd = T0[:3, :3] @ ori.angle_axis_to_rot(2.0, np.array([1., 1, 0]) / np.sqrt(2))
+    ref = traj.constant(np.r_[T0[:3, 3], ori.rot_to_euler_zyz(Rd)])
+    with pytest.warns(ConvergenceWarning, match="exceeds π/2.*'quaternion'"):
+        res = clik.simulate(arm, ref, q0, task="pose", K=50, T=3.0, orientation_error="angle_axis")
+    R_end = arm.fkine(res.q[-1])[:3, :3]
+    true_angle = ori.rot_to_angle_axis(R_end @ Rd.T)[0]
+    assert np.isclose(res.orientation_error_norm[-1], true_angle, atol=1e-9)
+    assert np.isclose(res.orientation_error_norm[0], 2.0)
+    good = clik.simulate(arm, ref, q0, task="pose", K=50, T=3.0, orientation_error="quaternion")
+    assert good.orientation_error_norm[-1] < 1e-6
+
+
+def test_a_path_that_leaves_the_workspace_is_refused_before_the_run():
+    """Item 2: the two-link arm ran on with joints spinning at 1.5e5 rad/s, ending at q ≈ [75, −151] rad."""
+    arm = robots.load("two_link_planar")
+    ref = traj.segment([1.5, 0], [2.5, 0], traj.sinusoidal(1.0, 2.0))
+    with pytest.raises(ValueError, match=r"leaves the reach of two_link_planar at t = 1\.\d+ s.*2 m"):
+        clik.simulate(arm, ref, ik.two_link_planar(arm, [1.5, 0]).q[0], task="planar_position", K=50, T=2.0)
+
+
+def test_an_unstable_transpose_gain_warns_and_a_blown_up_run_stops_with_its_result():
+    """Item 3: K = 2010 on the two-link arm returned |e_P| = 3.3 m and |q̇| = 5.4e3 rad/s without a word."""
+    arm = robots.load("two_link_planar")
+    ref = traj.segment([1.2, 0.3], [0.8, 0.9], traj.sinusoidal(1.0, 1.0))
+    q0 = ik.two_link_planar(arm, [1.2, 0.3]).q[0]
+    with pytest.warns(ConvergenceWarning, match=r"transpose scheme is unstable.*Δt λ_max\(J Jᵀ K\)"), \
+            pytest.raises(DivergenceError, match="diverged") as stopped:
+        clik.simulate(arm, ref, q0, "transpose", "planar_position", 2010, T=1.0)
+    partial = stopped.value.result
+    assert 0 < len(partial.t) < 1001 and np.all(np.isfinite(partial.q))
+    assert np.abs(partial.qdot).max() * 1e-3 <= clik.MAX_STEP  # up to the last good step
+
+
+def test_the_time_grid_ends_at_T():
+    """Item 8: Δt = 0.6 gave t = [0, 0.6, 1.2] for T = 1."""
+    with pytest.raises(ValueError, match="whole number of steps"):
+        clik.simulate(THREE, slide_reference(), Q0, "inverse", "planar_pose", 10.0, T=1.0, dt=0.6)
+    res = clik.simulate(THREE, slide_reference(), Q0, "inverse", "planar_pose", 10.0, T=0.3, dt=0.1)
+    assert res.t[-1] == 0.3 and len(res.t) == 4
+
+
+def test_a_nan_in_the_reference_is_named_as_such():
+    """Was reported as 'CLIK diverged … lower K or Δt'."""
+    bad = traj.Reference(x=lambda t: np.where(np.asarray(t)[..., None] > 0.05, np.nan, 0.5) * np.ones(3),
+                         xdot=lambda t: np.zeros(np.shape(t) + (3,)))
+    with pytest.raises(ValueError, match=r"finite.*at t = 0\.05"):
+        clik.simulate(THREE, bad, Q0, "inverse", "planar_pose", 10.0, T=0.1)
+
+
+@pytest.mark.parametrize("kwargs, error, message", [
+    (dict(T=float("inf")), ValueError, "T must be a positive, finite number"),
+    (dict(K=float("nan")), ValueError, "K must be finite"),
+    (dict(K="500"), TypeError, "K must be"),
+    (dict(K=[[500, 0], [0]]), ValueError, "K must be"),
+    (dict(K=np.eye(3) * (1 + 1j)), ValueError, "K must be real"),
+    (dict(q0=[0.1, np.nan, 0.2]), ValueError, "q0 must be finite"),
+    (dict(T=True), TypeError, "T must be a number"),
+])
+def test_bad_numbers_get_their_own_message(kwargs, error, message):
+    args = dict(arm=THREE, ref=slide_reference(), q0=Q0, scheme="inverse", task="planar_pose", K=100.0, T=0.1)
+    args.update(kwargs)
+    with pytest.raises(error, match=message):
+        clik.simulate(**args)
+
+
+def test_without_sympy_the_fast_path_says_fast_false_avoids_it():
+    code = ("import sys; sys.modules['sympy'] = None\n"
+            "import numpy as np\nfrom robmod import robots, clik, trajectory as traj\n"
+            "arm = robots.load('two_link_planar')\nref = traj.constant([1.0, 1.0])\n"
+            "try:\n    clik.simulate(arm, ref, [0.2, 1.2], task='planar_position', K=10, T=0.01)\n"
+            "except ImportError as e:\n    print('ImportError:', e)\n"
+            "print(clik.simulate(arm, ref, [0.2, 1.2], task='planar_position', K=10, T=0.01, fast=False).q.shape)")
+    out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, check=True).stdout
+    assert "fast=False" in out and "(11, 2)" in out
+
+
+def test_the_public_orientation_errors_match_the_books_formulas():
+    rng = np.random.default_rng(5)
+    for R_e, R_d in zip(ori.random_rotations(20, seed=1), ori.random_rotations(20, seed=2), strict=True):
+        e, L = clik.angle_axis_error(R_e, R_d)
+        n_e, n_d = R_e.T, R_d.T  # columns n, s, a as rows
+        assert np.allclose(e, 0.5 * sum(np.cross(a, b) for a, b in zip(n_e, n_d, strict=True)))
+        assert np.allclose(L, -0.5 * sum(ori.skew(b) @ ori.skew(a) for a, b in zip(n_e, n_d, strict=True)))
+        Q_e, Q_d = ori.rot_to_quat(R_e), ori.rot_to_quat(R_d)
+        Q_e = Q_e if Q_e @ Q_d >= 0 else -Q_e
+        expected = Q_e[0] * Q_d[1:] - Q_d[0] * Q_e[1:] - np.cross(Q_d[1:], Q_e[1:])
+        assert np.allclose(clik.quaternion_error(R_e, R_d), expected, atol=1e-12)
+    assert rng is not None
+    half = ori.rotx(np.pi - 1e-9)  # near a half turn: the robust branch
+    assert np.isclose(np.linalg.norm(clik.quaternion_error(np.eye(3), half)), 1.0)

@@ -15,7 +15,7 @@ ARMS = {name: robots.load(name) for name in robots.names()}
 euler = st.tuples(st.floats(-3, 3), st.floats(0.1, 3.0), st.floats(-3, 3)).map(np.array)
 
 
-@pytest.mark.parametrize("representation, to_rot", [("zyz", ori.euler_zyz_to_rot), ("rpy", ori.rpy_to_rot)])
+@pytest.mark.parametrize("representation, to_rot", [("euler_zyz", ori.euler_zyz_to_rot), ("rpy", ori.rpy_to_rot)])
 @given(phi=euler, rate=st.tuples(*[st.floats(-2, 2)] * 3).map(np.array))
 def test_T_maps_angle_rates_to_omega(representation, to_rot, phi, rate):
     """ω from Ṙ Rᵀ by central differences equals T(φ) φ̇."""
@@ -29,7 +29,7 @@ def test_T_maps_angle_rates_to_omega(representation, to_rot, phi, rate):
 def test_J_is_T_A_times_J_A(name):
     arm = ARMS[name]
     for q in arm.random_q(5, seed=9):
-        for rep in ("zyz", "rpy"):
+        for rep in ("euler_zyz", "rpy"):
             JA = dk.analytical_jacobian(arm, q, rep)
             phi = dk.euler_angles(arm.fkine(q)[:3, :3], rep)
             assert np.allclose(dk.T_A(phi, rep) @ JA, arm.jacobian(q))
@@ -78,12 +78,12 @@ def test_pinv_dls_and_projector(q):
 
 def test_inverses_at_a_singularity():
     J = dk.task_jacobian(ARMS["two_link_planar"].jacobian([0.3, 0.0]), "planar_position")
-    with pytest.raises(SingularityError, match="J⁻¹ does not exist.*use dls"):
+    with pytest.raises(SingularityError, match="J⁻¹ does not exist.*damped least-squares"):
         dk.inverse(J)
     with pytest.raises(SingularityError, match="J† does not exist"):
         dk.pinv(J)
     assert np.all(np.isfinite(dk.dls(J, 0.1)))
-    with pytest.warns(KinematicSingularityWarning, match="close to singular"):
+    with pytest.warns(KinematicSingularityWarning, match="close to a singularity"):
         dk.inverse(dk.task_jacobian(ARMS["two_link_planar"].jacobian([0.3, 1e-8]), "planar_position"))
     with pytest.raises(ValueError, match="square"):
         dk.inverse(np.zeros((2, 3)))
@@ -156,10 +156,38 @@ def test_bad_arguments():
         dk.task_jacobian(np.zeros((6, 2)), "xy")
     with pytest.raises(ValueError, match=r"J must be a geometric Jacobian of shape \(\.\.\., 6, n\)"):
         dk.task_jacobian(np.zeros((3, 2)), "position")
-    with pytest.raises(ValueError, match="representation must be one of 'zyz', 'rpy'"):
+    with pytest.raises(ValueError, match="representation must be one of 'euler_zyz', 'rpy'"):
         dk.T_euler([0, 1, 0], "xyz")
 
 
 def test_manipulability_is_zero_when_m_exceeds_n():
     J = ARMS["anthropomorphic"].jacobian([0.3, 0.5, -0.8])  # 6 × 3: √det(J Jᵀ) = 0
     assert dk.manipulability(J) == 0.0 and dk.manipulability(J[:3]) > 0
+
+
+def test_pinv_near_a_singularity_is_exact_or_refused():
+    """Issue 11 item 4: J(JJᵀ)⁻¹ squared the condition number (|J J† − I| = 0.29 at q2 = 3e-8; LinAlgError at 1e-9)."""
+    arm = ARMS["two_link_planar"]
+    for q2 in (3e-8, 1e-7, 1e-6):
+        J = dk.task_jacobian(arm.jacobian([0.4, q2]), "planar_position")
+        with pytest.warns(KinematicSingularityWarning):
+            Jp = dk.pinv(J)
+        s = np.linalg.svd(J, compute_uv=False)
+        assert np.abs(J @ Jp - np.eye(2)).max() < 10 * np.finfo(float).eps * s[0] / s[-1], q2  # backward stable
+    with pytest.raises(SingularityError):
+        dk.pinv(dk.task_jacobian(arm.jacobian([0.4, 1e-11]), "planar_position"))
+    three = ARMS["three_link_planar"]
+    J = dk.task_jacobian(three.jacobian([0.2, 1e-8, 0.0]), "planar_position")
+    with pytest.warns(KinematicSingularityWarning):
+        assert np.abs(J @ dk.pinv(J) - np.eye(2)).max() < 1e-7  # was 0.09 through J(JJᵀ)⁻¹
+
+
+@pytest.mark.parametrize("f", [dk.velocity_ellipsoid, dk.range_space, dk.null_space, dk.rank, dk.singular_values,
+                               dk.manipulability, dk.inverse, dk.pinv, dk.null_projector, lambda J: dk.dls(J, 0.1)])
+def test_a_non_finite_jacobian_is_refused_before_lapack(f):
+    """Issue 11: one inf hung velocity_ellipsoid, range_space and null_space for good, and made rank return 0."""
+    J = np.array([[1.0, np.inf], [0.0, 1.0]])
+    with pytest.raises(ValueError, match="J must be finite"):
+        f(J)
+    with pytest.raises(ValueError, match="must be real"):
+        f(np.eye(2) * 1j)

@@ -4,7 +4,11 @@ import numpy as np
 import pytest
 import sympy as sp
 
-from robmod import robots, symbolic
+from pathlib import Path
+
+from robmod import ik, robots, symbolic
+from robmod import orientation as ori
+from robmod.arm import dh_matrix
 from robmod.arm import Link, SerialArm
 
 
@@ -37,6 +41,8 @@ def test_general_dh_matrix_is_rotz_transz_transx_rotx():
     rotz = sp.Matrix([[sp.cos(th), -sp.sin(th), 0, 0], [sp.sin(th), sp.cos(th), 0, 0], [0, 0, 1, d], [0, 0, 0, 1]])
     rotx = sp.Matrix([[1, 0, 0, a], [0, sp.cos(al), -sp.sin(al), 0], [0, sp.sin(al), sp.cos(al), 0], [0, 0, 0, 1]])
     assert sp.simplify(symbolic.dh_matrix(a, al, d, th) - rotz * rotx) == sp.zeros(4)
+    A = np.array(dh_matrix(0.3, 0.2, np.cos(0.5), np.sin(0.5), np.cos(0.7), np.sin(0.7)), dtype=float)  # numbers too
+    assert np.allclose(A, np.array(symbolic.dh_matrix(0.3, 0.7, 0.2, 0.5).evalf(), dtype=float))
 
 
 def test_three_link_planar_in_the_slides_shorthand():
@@ -100,3 +106,62 @@ def test_show_displays_the_slides_shorthand(monkeypatch):
     t1 = symbolic.joint_symbols(robots.load("two_link_planar"))[0]
     symbolic.show("x", sp.cos(t1) * sp.Symbol("k"), names={sp.Symbol("k"): sp.Symbol("m")})
     assert shown[0].data == "x = c_{1} m"
+
+
+@pytest.mark.parametrize("name", robots.names())
+def test_compiled_kinematics_agree_with_the_arm_on_every_robot_and_after_every_edit(name):
+    """Issue 12: the generated code comes from the arm object itself (links, base, tool), never from the file."""
+    arm = robots.load(name)
+    T = np.eye(4)
+    T[:3, :3] = ori.rotx(0.7) @ ori.rotz(-0.4)
+    T[:3, 3] = [0.1, -0.2, 0.3]
+    edits = [arm, arm.with_tool(T), arm.with_base(T), arm.with_tool(T).with_base(T)]
+    if arm.parameters:
+        key, value = next(iter(arm.parameters.items()))
+        edits.append(arm.with_parameters(**{key: value * 1.3 + 0.1}))
+    for edited in edits:
+        f = edited.compiled()
+        for q in edited.random_q(25, seed=3):
+            Te, J = f(q)
+            assert np.abs(Te - edited.fkine(q)[:3]).max() < 1e-12
+            assert np.abs(J - edited.jacobian(q)).max() < 1e-12
+
+
+def test_a_tool_edited_on_a_loaded_arm_is_not_ignored():
+    """Issue 12: the symbolic side preferred the file's [tool] table; the pose was off by 1.43."""
+    arm = robots.load("anthropomorphic_spherical_wrist")
+    T = np.eye(4)
+    T[:3, 3] = [0.0, 0.0, 1.0]
+    tooled = arm.with_tool(T)
+    q = np.array([0.3, -0.5, 0.4, 0.2, 0.6, 0.1])
+    assert np.allclose(symbolic.numeric(symbolic.fkine(tooled), tooled, q), tooled.fkine(q))
+    assert np.allclose(tooled.compiled()(q)[0], tooled.fkine(q)[:3])
+
+
+def test_after_an_edit_of_the_base_the_fast_clik_uses_the_new_arm():
+    """Issue 12: the cached code outlived an edit of the base; joint trajectories differed by up to 0.178 rad."""
+    from robmod import clik, trajectory as traj
+
+    arm = robots.load("two_link_planar")
+    ref = traj.segment([1.2, 0.3], [0.9, 0.5], traj.sinusoidal(1.0, 1.0))
+    clik.simulate(arm, ref, ik.two_link_planar(arm, [1.2, 0.3]).q[0], task="planar_position", K=50, T=1.0)
+    T = np.eye(4)
+    T[:2, 3] = [0.1, -0.1]
+    moved = arm.with_base(T)
+    q0 = ik.two_link_planar(moved, [1.2, 0.3]).q[0]
+    fast = clik.simulate(moved, ref, q0, task="planar_position", K=50, T=1.0)
+    slow = clik.simulate(moved, ref, q0, task="planar_position", K=50, T=1.0, fast=False)
+    assert np.abs(fast.q - slow.q).max() < 1e-10
+
+
+def test_parameters_that_collide_as_symbols_or_shadow_pi_are_refused(tmp_path):
+    """Issue 12: a1 and a_1 both became the symbol a_1 (the fast CLIK then ended at the wrong point); `pi` replaced π."""
+    text = (Path(robots.path_of("two_link_planar"))).read_text(encoding="utf-8")
+    clash = tmp_path / "clash.toml"
+    clash.write_text(text.replace("[parameters]", "[parameters]\na_1 = 0.3"), encoding="utf-8")
+    with pytest.raises(ValueError, match="'a1' and 'a_1' would be the same symbol a_1"):
+        robots.load(str(clash))
+    shadow = tmp_path / "shadow.toml"
+    shadow.write_text(text.replace("[parameters]", "[parameters]\npi = 3.0"), encoding="utf-8")
+    with pytest.raises(ValueError, match="parameter 'pi' has a reserved name"):
+        robots.load(str(shadow))

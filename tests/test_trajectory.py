@@ -81,7 +81,7 @@ def test_reference_components_must_agree():
     bad = traj.Reference(x=lambda t: np.zeros(np.shape(t) + (2,)), xdot=lambda t: np.zeros(np.shape(t) + (3,)))
     with pytest.raises(ValueError, match="xdot gives 3 components but x gives 2"):
         bad.sample(np.linspace(0, 1, 3))
-    with pytest.raises(ValueError, match="duration T > 0"):
+    with pytest.raises(ValueError, match="the duration T must be positive; got 0"):
         traj.sinusoidal(1.0, 0.0)
 
 

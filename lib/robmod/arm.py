@@ -11,12 +11,13 @@
 array([1., 1., 0.])
 """
 
+import math
 from dataclasses import dataclass
 
 import numpy as np
 
 from . import transforms
-from ._checks import rotations
+from ._checks import rotations, vectors
 
 JOINT_TYPES = ("R", "P")
 
@@ -24,6 +25,46 @@ JOINT_TYPES = ("R", "P")
 def _snap(x):
     """cos/sin of a constant angle with round-off removed (cos(π/2) = 0 exactly), so tables print clean."""
     return np.where(np.abs(x) < 1e-14, 0.0, np.where(np.abs(np.abs(x) - 1) < 1e-14, np.sign(x), x))
+
+
+def dh_matrix(a, d, c_theta, s_theta, c_alpha, s_alpha):
+    """Rows of A_i^{i-1} = Rot_z(ϑ) Trans_z(d) Trans_x(a) Rot_x(α), eq. (2.52), for numpy or sympy entries.
+
+    The one place the DH matrix is written: the numeric arm, the symbolic one and the generated code call it
+    with their own cos and sin. Returns a 4 × 4 nested list; entries broadcast as their inputs do.
+
+    >>> np.array(dh_matrix(1.0, 0.0, 0.0, 1.0, 1.0, 0.0))   # a = 1, ϑ = π/2, α = 0
+    array([[ 0., -1.,  0.,  0.],
+           [ 1.,  0., -0.,  1.],
+           [ 0.,  0.,  1.,  0.],
+           [ 0.,  0.,  0.,  1.]])
+    """
+    return [[c_theta, -s_theta * c_alpha, s_theta * s_alpha, a * c_theta],
+            [s_theta, c_theta * c_alpha, -c_theta * s_alpha, a * s_theta],
+            [0 * c_theta, s_alpha + 0 * c_theta, c_alpha + 0 * c_theta, d + 0 * c_theta],
+            [0 * c_theta, 0 * c_theta, 0 * c_theta, 1 + 0 * c_theta]]
+
+
+def cross(u, v):
+    """u × v for 3-vectors given as indexable triples (numpy arrays along axis 0, or sympy matrices)."""
+    return (u[1] * v[2] - u[2] * v[1], u[2] * v[0] - u[0] * v[2], u[0] * v[1] - u[1] * v[0])
+
+
+def jacobian_column(revolute, z, p, p_prev):
+    """Column of the geometric Jacobian, eq. (3.30): [z_{i-1} × (p − p_{i-1}); z_{i-1}] (revolute) or [z_{i-1}; 0].
+
+    ``z`` = z_{i-1} and ``p_prev`` = p_{i-1} of the joint's frame, ``p`` the point whose velocity it gives
+    (p_e for J, the centre of mass of a link for the partial Jacobians of dynamics). The one place the rule
+    is written: numpy (components along axis 0, batched behind) and sympy alike. Returns 6 entries.
+
+    >>> np.array(jacobian_column(True, np.array([0., 0, 1]), np.array([1., 0, 0]), np.zeros(3)))
+    array([0., 1., 0., 0., 0., 1.])
+    """
+    if revolute:
+        r = (p[0] - p_prev[0], p[1] - p_prev[1], p[2] - p_prev[2])
+        return cross(z, r) + (z[0], z[1], z[2])
+    zero = 0 * z[0]
+    return (z[0], z[1], z[2], zero, zero, zero)
 
 
 @dataclass(frozen=True)
@@ -62,23 +103,34 @@ class SerialArm:
 
     ``fkine(q)`` gives T_e^b = T_0^b A_1^0(q_1) … A_n^{n-1}(q_n) T_e^n (eq. 2.50), ``fkine_all(q)`` every
     frame 0 … n (in the base frame b), ``points(q)`` the frame origins and the end-effector for drawing.
+
+    An arm is a description that does not change: an edit returns a new arm (:meth:`with_base`,
+    :meth:`with_tool`, :meth:`with_parameters`), so what is derived from it (:meth:`compiled`) cannot go stale.
     """
 
     def __init__(self, links, base=None, tool=None, name="", title="", source="", first_joint=1, spec=None):
-        self.links = tuple(links)
-        if not self.links or not all(isinstance(link, Link) for link in self.links):
-            raise ValueError("a SerialArm needs a non-empty sequence of Link objects")
-        self.base = transforms.check(np.eye(4) if base is None else base, "base")
-        self.tool = transforms.check(np.eye(4) if tool is None else tool, "tool")
-        self.name, self.title, self.source = name, title, source
-        self.first_joint = int(first_joint)
-        self.spec = spec
-        self._a = np.array([link.a for link in self.links])
-        self._d = np.array([link.d for link in self.links])
-        self._theta = np.array([link.theta for link in self.links])
-        self._revolute = np.array([link.revolute for link in self.links])
-        alpha = np.array([link.alpha for link in self.links])
-        self._ca, self._sa = _snap(np.cos(alpha)), _snap(np.sin(alpha))
+        links = tuple(links)
+        if not links or not all(isinstance(link, Link) for link in links):
+            raise ValueError(f"links must be a non-empty sequence of Link objects; got {links!r:.80}")
+        set_ = lambda k, v: object.__setattr__(self, k, v)  # noqa: E731 — the only writes, here in __init__
+        set_("links", links)
+        for key, value in (("base", base), ("tool", tool)):
+            T = np.array(transforms.check(np.eye(4) if value is None else value, key), dtype=float)
+            if T.shape != (4, 4):
+                raise ValueError(f"{key} must be one 4 × 4 homogeneous transformation; got shape {T.shape}")
+            T.setflags(write=False)
+            set_(key, T)
+        set_("name", name)
+        set_("title", title)
+        set_("source", source)
+        set_("first_joint", int(first_joint))
+        set_("spec", spec)
+        set_("_cache", {})
+        self.revolute.setflags(write=False)
+
+    def __setattr__(self, key, value):
+        raise AttributeError(f"a SerialArm does not change: use arm.with_base(T), arm.with_tool(T) or "
+                             f"arm.with_parameters(...) for an arm with another {key}")
 
     @property
     def n(self):
@@ -91,6 +143,36 @@ class SerialArm:
         return "".join(link.joint for link in self.links)
 
     @property
+    def revolute(self):
+        """``(n,)`` bool array: True for a revolute joint, False for a prismatic one."""
+        return self._constant("revolute", lambda: np.array([link.revolute for link in self.links]))
+
+    @property
+    def offsets(self):
+        """``(n,)`` joint offsets: the constant ϑ_i of a revolute joint, the constant d_i of a prismatic one."""
+        return self._constant("offsets", lambda: np.array([link.theta if link.revolute else link.d
+                                                           for link in self.links]))
+
+    @property
+    def parameters(self):
+        """The robot file's named parameters and their values, e.g. ``{'a1': 0.5, ...}`` (empty without a file)."""
+        return dict((self.spec or {}).get("parameters", {}))
+
+    @property
+    def task_space(self):
+        """The robot file's natural task space (``task = ...``), else 'planar_pose' for a planar arm, else 'pose'."""
+        return (self.spec or {}).get("task", "planar_pose" if self.planar else "pose")
+
+    @property
+    def singularity_expressions(self):
+        """The robot file's ``[singularities]``: kind → an expression of q1 … qn that vanishes there ({} without)."""
+        return dict((self.spec or {}).get("singularities", {}))
+
+    def file_table(self, key):
+        """A table of the robot file this arm was loaded from (e.g. "dynamics", "links"), or None."""
+        return (self.spec or {}).get(key)
+
+    @property
     def joint_names(self):
         """The slides' joint variables: 'ϑ1', 'ϑ2', … for revolute and 'd3', … for prismatic joints."""
         return [("ϑ" if link.revolute else "d") + str(i + self.first_joint) for i, link in enumerate(self.links)]
@@ -100,39 +182,83 @@ class SerialArm:
         """Joint limits as an ``(n, 2)`` array, nan where the robot file gives none."""
         return np.array([link.qlim if link.qlim is not None else (np.nan, np.nan) for link in self.links])
 
+    def joint_ranges(self):
+        """``(n, 2)`` range of every joint: its qlim, else [−π, π] (revolute) or [0, 1] m (prismatic)."""
+        lim = self.qlim
+        missing = np.isnan(lim[:, 0])
+        lim[missing] = np.where(self.revolute[missing, None], [-np.pi, np.pi], [0.0, 1.0])
+        return lim
+
     @property
     def planar(self):
         """True when every joint is revolute about the base z axis (all α_i ∈ {0, π}): a planar arm."""
-        return bool(np.all(self._revolute) and np.allclose(self._sa, 0.0)
+        return bool(np.all(self.revolute) and all(abs(math.sin(link.alpha)) < 1e-14 for link in self.links)
                     and np.allclose(self.base[:3, 2], [0.0, 0.0, 1.0]))
+
+    def reach(self):
+        """An upper bound on ‖p_e − o_0‖ over :meth:`joint_ranges` [m]: Σ (|a_i| + |d_i|) + the prismatic strokes + tool."""
+        def make():
+            stroke = np.abs(self.joint_ranges()).max(axis=1)
+            lengths = [abs(link.a) + (abs(link.d) if link.revolute else abs(link.d) + s)
+                       for link, s in zip(self.links, stroke, strict=True)]
+            return float(sum(lengths) + np.linalg.norm(self.tool[:3, 3]))
+        return self._constant("reach", make)
+
+    def _constant(self, key, make):
+        if key not in self._cache:
+            self._cache[key] = make()
+        return self._cache[key]
 
     def check_q(self, q, name="q"):
         """``q`` as a float array ``(..., n)``; ValueError naming n and the shape that came otherwise."""
-        arr = np.asarray(q, dtype=float)
-        if arr.ndim == 0 or arr.shape[-1] != self.n:
-            raise ValueError(f"{name} must have {self.n} joint values in its last axis for {self.label}; "
-                             f"got shape {arr.shape}")
-        if not np.all(np.isfinite(arr)):
-            raise ValueError(f"{name} must be finite; it contains inf or nan")
-        return arr
+        return vectors(q, self.n, name, f"{name} must have {self.n} joint values in its last axis for {self.label}; "
+                                        f"got shape {np.shape(q)}")
 
     @property
     def label(self):
         """A short name for messages: the robot's name, or 'this n-joint arm'."""
         return self.name or f"this {self.n}-joint arm"
 
+    def with_base(self, base):
+        """The same arm on another base T_0^b (4 × 4); this arm is unchanged."""
+        spec = None if self.spec is None else {k: v for k, v in self.spec.items() if k != "base"}
+        return SerialArm(self.links, base, self.tool, self.name, self.title, self.source, self.first_joint, spec)
+
+    def with_tool(self, tool):
+        """The same arm with another tool T_e^n (4 × 4); this arm is unchanged."""
+        spec = None if self.spec is None else {k: v for k, v in self.spec.items() if k != "tool"}
+        return SerialArm(self.links, self.base, tool, self.name, self.title, self.source, self.first_joint, spec)
+
+    def with_parameters(self, **params):
+        """The arm of the same robot file with named parameters changed, e.g. ``arm.with_parameters(a3=0.3)``."""
+        if self.spec is None or "path" not in self.spec:
+            raise ValueError(f"{self.label} was not loaded from a robot file, so it has no named parameters; "
+                             "build a new SerialArm from Link objects instead")
+        from . import robots
+
+        return robots.load(self.spec["path"], **{**self.parameters, **params})
+
+    def compiled(self):
+        """Generated code for this arm (:class:`robmod.symbolic.CompiledKinematics`): made once, kept with the arm."""
+        if "compiled" not in self._cache:
+            from . import symbolic  # sympy only when generated code is first asked for
+
+            self._cache["compiled"] = symbolic.CompiledKinematics(self)
+        return self._cache["compiled"]
+
     def dh_matrices(self, q):
         """A_i^{i-1}(q_i) for every link, eq. (2.52): ``(..., n)`` → ``(..., n, 4, 4)``."""
         q = self.check_q(q)
-        theta = self._theta + np.where(self._revolute, q, 0.0)
-        d = self._d + np.where(self._revolute, 0.0, q)
-        ct, st = np.cos(theta), np.sin(theta)
-        ca, sa = np.broadcast_to(self._ca, q.shape), np.broadcast_to(self._sa, q.shape)
-        A = np.zeros(q.shape + (4, 4))
-        A[..., 0, 0], A[..., 0, 1], A[..., 0, 2], A[..., 0, 3] = ct, -st * ca, st * sa, self._a * ct
-        A[..., 1, 0], A[..., 1, 1], A[..., 1, 2], A[..., 1, 3] = st, ct * ca, -ct * sa, self._a * st
-        A[..., 2, 1], A[..., 2, 2], A[..., 2, 3] = sa, ca, d
-        A[..., 3, 3] = 1.0
+        a, d0, ca, sa = self._constant("dh", lambda: (
+            np.array([link.a for link in self.links]), np.array([link.d for link in self.links]),
+            _snap(np.cos([link.alpha for link in self.links])), _snap(np.sin([link.alpha for link in self.links]))))
+        theta0 = np.array([link.theta for link in self.links])
+        theta = theta0 + np.where(self.revolute, q, 0.0)
+        d = d0 + np.where(self.revolute, 0.0, q)
+        A = np.empty(q.shape + (4, 4))
+        for i, row in enumerate(dh_matrix(a, d, np.cos(theta), np.sin(theta), ca, sa)):
+            for j, entry in enumerate(row):
+                A[..., i, j] = entry
         return A
 
     def fkine_all(self, q):
@@ -145,25 +271,59 @@ class SerialArm:
         return frames
 
     def fkine(self, q):
-        """End-effector pose T_e^b(q) = T_0^b T_n^0(q) T_e^n, eq. (2.50): ``(..., n)`` → ``(..., 4, 4)``."""
+        """End-effector pose T_e^b(q) = T_0^b T_n^0(q) T_e^n, eq. (2.50): ``(..., n)`` → ``(..., 4, 4)``.
+
+        Parameters
+        ----------
+        q : array_like, shape (..., n)
+            Joint values [rad for revolute joints, m for prismatic ones]; a batch of configurations is welcome.
+
+        Returns
+        -------
+        ndarray, shape (..., 4, 4)
+            The homogeneous transformation of the end-effector frame in the base frame [m].
+
+        Raises
+        ------
+        ValueError
+            When q does not have n joint values in its last axis, or is not finite and real.
+        """
         return self.fkine_all(q)[..., -1, :, :] @ self.tool
 
     def jacobian(self, q, frame="base"):
         """Geometric Jacobian J(q), eq. (3.30): ``(..., n)`` → ``(..., 6, n)``, rows [ṗ_e; ω_e].
 
-        Column i is [z_{i-1} × (p_e − p_{i-1}); z_{i-1}] for a revolute joint and [z_{i-1}; 0] for a prismatic
-        one. ``frame="base"`` expresses it in the base frame; ``frame="end_effector"`` in the end-effector
-        frame; a rotation matrix R_u (frame u in the base frame) gives J^u = diag(R_uᵀ, R_uᵀ) J, eq. (3.33).
+        Column i is :func:`jacobian_column` of joint i. ``frame="base"`` expresses it in the base frame;
+        ``frame="end_effector"`` in the end-effector frame; a rotation matrix R_u (frame u in the base frame)
+        gives J^u = diag(R_uᵀ, R_uᵀ) J, eq. (3.33).
+
+        Parameters
+        ----------
+        q : array_like, shape (..., n)
+            Joint values [rad, m].
+        frame : {"base", "end_effector"} or array_like, shape (3, 3)
+            The frame the velocities are expressed in.
+
+        Returns
+        -------
+        ndarray, shape (..., 6, n)
+            Rows [ṗ_e (m/s); ω_e (rad/s)] per unit joint velocity.
+
+        Raises
+        ------
+        ValueError
+            When q has the wrong shape or is not finite, or ``frame`` is neither a name nor a rotation.
         """
         q = self.check_q(q)
         frames = self.fkine_all(q)
-        z, p = frames[..., :-1, :3, 2], frames[..., :-1, :3, 3]
         T = frames[..., -1, :, :] @ self.tool
-        p_e = T[..., None, :3, 3]
-        revolute = self._revolute[:, None]
-        linear = np.where(revolute, np.cross(z, p_e - p), z)
-        angular = np.where(revolute, z, 0.0)
-        J = np.concatenate([np.swapaxes(linear, -1, -2), np.swapaxes(angular, -1, -2)], axis=-2)
+        z = np.moveaxis(frames[..., :-1, :3, 2], -1, 0)  # components first, then the batch, then the joint
+        o = np.moveaxis(frames[..., :-1, :3, 3], -1, 0)
+        p_e = np.moveaxis(T[..., None, :3, 3], -1, 0)
+        J = np.empty(q.shape[:-1] + (6, self.n))
+        for r, (rev, pri) in enumerate(zip(jacobian_column(True, z, p_e, o), jacobian_column(False, z, p_e, o),
+                                           strict=True)):
+            J[..., r, :] = np.where(self.revolute, rev, pri)  # every joint at once, by its type
         if isinstance(frame, str):
             if frame == "base":
                 return J
@@ -186,7 +346,7 @@ class SerialArm:
         axis, where d_i ≠ 0) and o_i, then the end-effector — so a SCARA's column stands upright: ``(..., k, 3)``."""
         frames = self.fkine_all(q)
         o, z = frames[..., :3, 3], frames[..., :3, 2]
-        d = self._d + np.where(self._revolute, 0.0, self.check_q(q))
+        d = np.array([link.d for link in self.links]) + np.where(self.revolute, 0.0, self.check_q(q))
         pts = [o[..., 0, :]]
         for i in range(self.n):
             if np.any(np.abs(d[..., i]) > 1e-12):
@@ -196,13 +356,8 @@ class SerialArm:
         return np.stack(pts, axis=-2)
 
     def random_q(self, size, seed=0):
-        """``size`` configurations drawn uniformly within the joint limits (±π for a revolute joint without)."""
-        lim = self.qlim
-        missing = np.isnan(lim[:, 0])
-        if np.any(missing & ~self._revolute):
-            i = int(np.argmax(missing & ~self._revolute)) + self.first_joint
-            raise ValueError(f"prismatic joint {i} of {self.label} has no qlim to sample within")
-        lim[missing] = (-np.pi, np.pi)
+        """``size`` configurations drawn uniformly within :meth:`joint_ranges`, seeded."""
+        lim = self.joint_ranges()
         rng = np.random.default_rng(seed)
         return rng.uniform(lim[:, 0], lim[:, 1], size=np.atleast_1d(size).tolist() + [self.n])
 

@@ -16,105 +16,249 @@ scheme gives q̇_k, then Euler q_{k+1} = q_k + q̇_k Δt, as on the slides::
     >>> res.q.shape, bool(res.position_error.max() < 1e-5)
     ((4001, 3), True)
 
-Schemes (``scheme=``): ``open_loop`` q̇ = J_A⁻¹ ẋ_d; ``inverse`` q̇ = J_A⁻¹(ẋ_d + K e); ``pseudo_inverse``
-q̇ = J_A†(ẋ_d + K e) + (I − J_A†J_A) k₀ (∂w/∂q)ᵀ; ``transpose`` q̇ = J_Aᵀ K e; ``dls`` q̇ = J_A*(ẋ_d + K e)
-with J* = Jᵀ(J Jᵀ + k² I)⁻¹; ``second_order`` q̈ = J_A⁻¹(ẍ_d + K_D ė + K_P e − J̇_A q̇). For a 6-D pose the
-orientation error (``orientation_error=``) is by ZYZ Euler angles, by angle/axis (with L) or by unit quaternion.
+Schemes (``scheme=``), each one small step function returning q̇: ``open_loop`` q̇ = J_A⁻¹ ẋ_d; ``inverse``
+q̇ = J_A⁻¹(ẋ_d + K e); ``pseudo_inverse`` q̇ = J_A†(ẋ_d + K e) + (I − J_A†J_A) k₀ (∂w/∂q)ᵀ; ``transpose``
+q̇ = J_Aᵀ K e; ``dls`` q̇ = J_A*(ẋ_d + K e) with J* = Jᵀ(J Jᵀ + k² I)⁻¹; ``second_order``
+q̈ = J_A⁻¹(ẍ_d + K_D ė + K_P e − J̇_A q̇). For a 6-D pose the orientation error (``orientation_error=``) is by
+ZYZ Euler angles, by angle/axis (with L) or by unit quaternion: :func:`angle_axis_error`, :func:`quaternion_error`.
+
+The loop works on Python floats and the arm's generated kinematics (``arm.compiled()``), which is what makes
+a 4000-step run take tens of milliseconds; ``fast=False`` uses the numpy DH chain (``arm.fkine``,
+``arm.jacobian``) instead, with the same steps.
 """
 
+import functools
 import math
+import operator
+import warnings
 from dataclasses import dataclass, field
 
 import numpy as np
 
 from . import differential as dk
 from . import orientation as ori
-from ._checks import choice, warn
-from .errors import KinematicSingularityWarning, SingularityError
+from ._checks import choice, real_array
+from .errors import ConvergenceWarning, DivergenceError, SingularityError
 
 SCHEMES = ("open_loop", "inverse", "pseudo_inverse", "transpose", "second_order", "dls")
 ORIENTATION_ERRORS = ("euler_zyz", "angle_axis", "quaternion")
-SINGULAR_TOL = 1e-10  # 1 / (1-norm condition number) of J_A (or J_A J_Aᵀ) below which it is singular
-NEAR_SINGULAR_TOL = 1e-6  # … and below which a KinematicSingularityWarning says so
+#: A run stops (DivergenceError) when one Euler step would turn a joint by more than this [rad] (or move a
+#: prismatic joint by more than the arm's reach): the step no longer approximates the motion.
+MAX_STEP = math.pi
+#: Past this error angle [rad] the angle/axis error r sin ϑ shrinks again as ϑ grows: a ConvergenceWarning says so.
+ANGLE_AXIS_RANGE = math.pi / 2
+#: h of the directional difference J̇_A q̇ ≈ (J_A(q + h q̇) − J_A(q − h q̇)) q̇ / 2h of the second-order scheme.
+DIRECTIONAL_STEP = 1e-6
+#: |sin ϑ| of the ZYZ angles of R_e below which J_A = T_A⁻¹(φ_e) J does not exist (SingularityError).
+EULER_SINGULAR_TOL = 1e-10
 
 
-def _nearest_zyz(R, phi_ref):
-    """The ZYZ angles of R (either branch, any 2π shift) nearest to ``phi_ref``: a continuous φ_e(t), batched."""
+# --- orientation errors (book 3.7.3), for one pair R_e, R_d given as 3 × 3 arrays or nested lists ----------------
+
+def _relative_rotation(R_e, R_d):
+    """M = R_e R_dᵀ as rows of floats (the rotation that takes R_d to R_e), from which every error below follows."""
+    return [[R_e[i][0] * R_d[j][0] + R_e[i][1] * R_d[j][1] + R_e[i][2] * R_d[j][2] for j in range(3)]
+            for i in range(3)]
+
+
+def _vex2(M):
+    """v = vex(Mᵀ − M) = Σ_c n_e × n_d over the columns of R_e, R_d: 2 r sin ϑ for the error rotation."""
+    return [M[1][2] - M[2][1], M[2][0] - M[0][2], M[0][1] - M[1][0]]
+
+
+def _error_angle(M, v):
+    """The angle ϑ ∈ [0, π] between R_e and R_d, accurate at 0 and at π (atan2 of sin ϑ and cos ϑ)."""
+    return math.atan2(0.5 * math.sqrt(v[0] ** 2 + v[1] ** 2 + v[2] ** 2), 0.5 * (M[0][0] + M[1][1] + M[2][2] - 1))
+
+
+def _angle_axis(M, v):
+    """e_O = ½ Σ n_e × n_d and L = −½ Σ S(n_d) S(n_e) = ½ (tr M I − M), eq. (3.85)–(3.87), from M and v."""
+    tr = M[0][0] + M[1][1] + M[2][2]
+    L = [[0.5 * ((tr if i == j else 0.0) - M[i][j]) for j in range(3)] for i in range(3)]
+    return [0.5 * x for x in v], L
+
+
+def _quaternion(M, v):
+    """e_O = η_e ε_d − η_d ε_e − S(ε_d) ε_e, eq. (3.91): the vector part of Q_d ∗ Q_e⁻¹, with Q_e's sign chosen
+    so that Q_dᵀ Q_e ≥ 0; that quaternion is the one of Mᵀ = R_d R_eᵀ, so e_O = v / (4 η) with η = ½ √(1 + tr M)."""
+    eta = 0.5 * math.sqrt(max(1.0 + M[0][0] + M[1][1] + M[2][2], 0.0))
+    if eta > 0.1:
+        return [x / (4.0 * eta) for x in v]
+    Q = ori.rot_to_quat(np.array(M).T)  # near a half turn v/η is 0/0: the robust conversion instead
+    return Q[1:].tolist()
+
+
+def angle_axis_error(R_e, R_d):
+    """The angle/axis orientation error e_O = ½ (n_e × n_d + s_e × s_d + a_e × a_d) = r sin ϑ and L, eq. (3.85)–(3.87).
+
+    Parameters
+    ----------
+    R_e, R_d : array_like, shape (3, 3)
+        The end-effector's and the desired orientation.
+
+    Returns
+    -------
+    e_O : ndarray, shape (3,)
+        r sin ϑ for the rotation R_d R_eᵀ = R(ϑ, r); it vanishes at ϑ = 0 and again at ϑ = π.
+    L : ndarray, shape (3, 3)
+        −½ (S(n_d) S(n_e) + S(s_d) S(s_e) + S(a_d) S(a_e)), with ė_O = Lᵀ ω_d − L ω_e.
+
+    Examples
+    --------
+    >>> e, L = angle_axis_error(np.eye(3), ori.rotz(0.5))
+    >>> e.round(6), round(float(np.sin(0.5)), 6)
+    (array([0.      , 0.      , 0.479426]), 0.479426)
+    """
+    M = _relative_rotation(ori.rotations(R_e, "R_e"), ori.rotations(R_d, "R_d"))
+    e, L = _angle_axis(M, _vex2(M))
+    return np.array(e), np.array(L)
+
+
+def quaternion_error(R_e, R_d):
+    """The unit-quaternion orientation error e_O = η_e ε_d − η_d ε_e − S(ε_d) ε_e, eq. (3.91), with Q_dᵀQ_e ≥ 0.
+
+    Parameters
+    ----------
+    R_e, R_d : array_like, shape (3, 3)
+        The end-effector's and the desired orientation (their quaternions Q_e, Q_d are taken with Q_dᵀQ_e ≥ 0).
+
+    Returns
+    -------
+    ndarray, shape (3,)
+        sin(ϑ/2) r for R_d R_eᵀ = R(ϑ, r): zero only where R_e = R_d.
+
+    Examples
+    --------
+    >>> quaternion_error(np.eye(3), ori.rotz(0.5)).round(6), round(float(np.sin(0.25)), 6)
+    (array([0.      , 0.      , 0.247404]), 0.247404)
+    """
+    M = _relative_rotation(ori.rotations(R_e, "R_e"), ori.rotations(R_d, "R_d"))
+    return np.array(_quaternion(M, _vex2(M)))
+
+
+def nearest_euler_zyz(R, phi_ref):
+    """The ZYZ angles of R (either branch, any 2π shift) nearest to ``phi_ref``: a continuous φ_e(t); batched."""
     cands = np.stack([ori.zyz_unchecked(R, b)[0] for b in ("positive", "negative")])
     cands = phi_ref + ori.wrap(cands - phi_ref)
     pick = np.argmin(np.abs(cands - phi_ref).sum(axis=-1), axis=0)
     return np.take_along_axis(cands, np.asarray(pick)[None, ..., None], axis=0)[0]
 
 
-class _RepresentationSingular(Exception):
-    """Raised inside a step where the ZYZ angles of R_e have sin ϑ = 0 (turned into a SingularityError)."""
+# --- small linear algebra on Python floats (a list of rows is a matrix) -----------------------------------------
+
+def _matvec(A, x):
+    return [sum(map(operator.mul, row, x)) for row in A]
 
 
-class _Task:
-    """One task space: how x, e and the Jacobian used by the schemes come from the pose T_e and J."""
+def _tmatvec(A, y):
+    """Aᵀ y."""
+    out = [0.0] * len(A[0])
+    for row, yi in zip(A, y, strict=True):
+        for j, a in enumerate(row):
+            out[j] += a * yi
+    return out
 
-    def __init__(self, name, orientation_error):
-        self.name, self.rows = name, list(dk.TASKS[name])
-        self.rows_T = [min(r, 2) for r in self.rows]
-        self.m = len(self.rows)
-        self.angle = {"planar_pose": 2, "position_yaw": 3}.get(name)
-        self.pose = name == "pose"
-        self.orientation_error = orientation_error if self.pose else None
-        self.position = [i for i, r in enumerate(self.rows) if r < 3]
-        self.orientation = [i for i, r in enumerate(self.rows) if r >= 3]
 
-    def prepare(self, xd, xdot):
-        """Per-grid quantities of the reference, computed once: R_d, ω_d and Q_d (sign-continuous) for a pose."""
-        if self.orientation_error in ("angle_axis", "quaternion"):
-            self.Rd = ori.euler_zyz_to_rot(xd[:, 3:])
-            self.wd = np.einsum("kij,kj->ki", dk.T_euler(xd[:, 3:]), xdot[:, 3:])
-            Qd = ori.quat_unchecked(self.Rd)
-            flip = np.cumprod(np.where(np.sum(Qd[1:] * Qd[:-1], axis=1) < 0, -1.0, 1.0))
-            self.Qd = Qd * np.r_[1.0, flip][:, None]
+def _gram(A, damping2=0.0):
+    """A Aᵀ + damping² I."""
+    return [[sum(map(operator.mul, r, s)) + (damping2 if i == j else 0.0) for j, s in enumerate(A)]
+            for i, r in enumerate(A)]
 
-    def measure(self, T, xd):
-        """x_e: the task coordinates of T (angles continuous with the desired ones)."""
-        if self.pose:
-            if self.orientation_error != "euler_zyz":  # φ_e is only recorded: filled in after the run
-                return np.concatenate([T[:3, 3], xd[3:]])
-            return np.concatenate([T[:3, 3], _nearest_zyz(T[:3, :3], xd[3:])])
-        if self.angle is None:
-            return T[self.rows_T, 3]
-        x = T[self.rows_T, 3]  # the angle's row index is clamped to 2 here: overwritten just below
-        yaw, ref = math.atan2(T[1, 0], T[0, 0]), float(xd[self.angle])
-        x[self.angle] = ref + (yaw - ref + math.pi) % (2 * math.pi) - math.pi
-        return x
 
-    def errors(self, k, T, J, x, xd, xdot_d, K, feedback):
-        """(e, the Jacobian the scheme inverts, the command u with q̇ = J⁻¹ u) at step k."""
-        e = xd - x
-        if not self.pose:
-            return e, J[self.rows], xdot_d + (K @ e if feedback else 0.0)
-        if self.orientation_error == "euler_zyz":
-            if abs(math.sin(x[4])) < 1e-10:
-                raise _RepresentationSingular
-            JA = np.linalg.solve(dk.T_A(x[3:]), J)  # J_A = T_A⁻¹(φ_e) J
-            return e, JA, xdot_d + (K @ e if feedback else 0.0)
-        Rd, Re, wd = self.Rd[k], T[:3, :3], self.wd[k]
-        if self.orientation_error == "angle_axis":
-            eo = 0.5 * sum(np.cross(Re[:, c], Rd[:, c]) for c in range(3))
-            L = -0.5 * sum(ori.skew(Rd[:, c]) @ ori.skew(Re[:, c]) for c in range(3))
-            e = np.r_[e[:3], eo]
-            Ke = K @ e if feedback else np.zeros(6)
-            u = np.r_[xdot_d[:3] + Ke[:3], np.linalg.solve(L, L.T @ wd + Ke[3:])]
-        else:  # unit quaternion: e_O = η_e ε_d − η_d ε_e − S(ε_d) ε_e
-            Qd, Qe = self.Qd[k], ori.quat_unchecked(Re)
-            Qe = Qe if Qd @ Qe >= 0 else -Qe
-            eo = Qe[0] * Qd[1:] - Qd[0] * Qe[1:] - np.cross(Qd[1:], Qe[1:])
-            e = np.r_[e[:3], eo]
-            Ke = K @ e if feedback else np.zeros(6)
-            u = np.r_[xdot_d[:3] + Ke[:3], wd + Ke[3:]]
-        return e, J, u
+def _solve(G, b):
+    """(G⁻¹ b, σ_min / max(σ_max, 1) of G): the ratio exact (SVD) only where its cheap lower bound
+    |det G| / (‖G‖_F^(n−1) max(‖G‖_F, 1)) falls below NEAR_SINGULAR_TOL, i.e. near a singularity."""
+    n = len(G)
+    if n == 1:
+        det, x = G[0][0], ([b[0] / G[0][0]] if G[0][0] else None)
+    elif n == 2:
+        (a, c), (d, e) = G
+        det = a * e - c * d
+        x = [(e * b[0] - c * b[1]) / det, (a * b[1] - d * b[0]) / det] if det else None
+    elif n == 3:
+        (a, c, f), (d, e, g), (h, i, j) = G
+        A, B, C = e * j - g * i, g * h - d * j, d * i - e * h  # first column of the adjugate's transpose
+        det = a * A + c * B + f * C
+        x = None if not det else [
+            (A * b[0] + (f * i - c * j) * b[1] + (c * g - f * e) * b[2]) / det,
+            (B * b[0] + (a * j - f * h) * b[1] + (f * d - a * g) * b[2]) / det,
+            (C * b[0] + (c * h - a * i) * b[1] + (a * e - c * d) * b[2]) / det]
+    else:  # numpy's LU; the bound from ‖G⁻¹‖_F instead: σ_min ≥ 1/‖G⁻¹‖_F
+        Ga = np.array(G)
+        try:
+            Ginv = np.linalg.inv(Ga)
+        except np.linalg.LinAlgError:
+            return None, 0.0
+        F, F_inv = math.hypot(*Ga.ravel().tolist()), math.hypot(*Ginv.ravel().tolist())
+        if F_inv * max(F, 1.0) * dk.NEAR_SINGULAR_TOL <= 1.0:
+            return (Ginv @ b).tolist(), 1.0
+        det, x = 0.0, (Ginv @ b).tolist()
+    F = math.hypot(*[math.hypot(*row) for row in G])
+    if det and abs(det) >= dk.NEAR_SINGULAR_TOL * F ** (n - 1) * max(F, 1.0):
+        return x, 1.0
+    s = np.linalg.svd(np.array(G), compute_uv=False)
+    return x, float(s[-1] / max(s[0], 1.0))
+
+
+# --- the task space, and one run's data --------------------------------------------------------------------------
+
+@dataclass(frozen=True)
+class Task:
+    """A task space: the rows of the geometric Jacobian it uses and, for a 6-D pose, the orientation error.
+
+    ``x`` holds positions (``position`` indices), then angles (``orientation``): a planar arm's yaw φ, or the
+    ZYZ angles of a 6-D pose (recorded for every orientation error; the angle/axis and quaternion schemes use
+    R_e and R_d themselves).
+    """
+
+    name: str
+    orientation_error: str | None = None
+
+    def __post_init__(self):
+        choice(self.name, tuple(dk.TASKS), "task")
+        if self.name == "pose":
+            choice(self.orientation_error, ORIENTATION_ERRORS, "orientation_error")
+        else:
+            object.__setattr__(self, "orientation_error", None)
+
+    @functools.cached_property
+    def rows(self):
+        """Rows of J ([ṗ; ω]) in the task's order."""
+        return list(dk.TASKS[self.name])
+
+    @functools.cached_property
+    def m(self):
+        """Dimension of the task space."""
+        return len(self.rows)
+
+    @functools.cached_property
+    def position(self):
+        """Indices of x that are positions."""
+        return [i for i, r in enumerate(self.rows) if r < 3]
+
+    @functools.cached_property
+    def orientation(self):
+        """Indices of x that are angles."""
+        return [i for i, r in enumerate(self.rows) if r >= 3]
+
+    @functools.cached_property
+    def translation(self):
+        """Indices of the position entries in T_e flattened row-major (3 × 4): p_x → 3, p_y → 7, p_z → 11."""
+        return [4 * r + 3 for r in self.rows if r < 3]
+
+    @functools.cached_property
+    def yaw(self):
+        """Index of the planar angle φ in x (planar_pose, position_yaw), else None."""
+        return {"planar_pose": 2, "position_yaw": 3}.get(self.name)
 
 
 @dataclass
 class Result:
-    """A CLIK run on the grid t (N+1,): q, q̇ (N+1, n); x, x_d, e (N+1, m); w (N+1,) with a secondary objective."""
+    """A CLIK run on the grid t (N+1,): q, q̇ (N+1, n); x, x_d, e (N+1, m); w (N+1,) with a secondary objective.
+
+    ``orientation_error_norm`` is the angle between R_e and R_d for a 6-D pose (the true size of the
+    orientation error, whatever e_O the scheme used), |φ_d − φ_e| for a planar pose.
+    """
 
     t: np.ndarray
     q: np.ndarray
@@ -124,19 +268,22 @@ class Result:
     e: np.ndarray
     scheme: str
     task: str
-    orientation_error: str | None = None
+    orientation_error_kind: str | None = None
     w: np.ndarray | None = None
     position: list = field(default_factory=list)
     orientation: list = field(default_factory=list)
+    angle: np.ndarray | None = None
 
     @property
     def position_error(self):
-        """‖e_P(t)‖, the norm of the position error."""
+        """‖e_P(t)‖, the norm of the position error [m]."""
         return np.linalg.norm(self.e[:, self.position], axis=1)
 
     @property
     def orientation_error_norm(self):
-        """|e_O(t)| (the angle error of a planar pose, the norm of e_O for a 6-D pose), zeros without orientation."""
+        """The size of the orientation error [rad]: the angle between R_e and R_d (6-D pose), |e_φ| (planar)."""
+        if self.angle is not None:
+            return self.angle
         if not self.orientation:
             return np.zeros(len(self.t))
         return np.linalg.norm(self.e[:, self.orientation], axis=1)
@@ -149,180 +296,395 @@ class Result:
 
 
 def _gain(K, m, name):
-    K = np.asarray(K, dtype=float)
+    """K as an m × m symmetric positive definite matrix (a scalar or a vector of gains allowed)."""
+    K = real_array(K, name, f"a scalar, a vector of {m} gains or an {m} × {m} matrix")
     if K.ndim == 0:
         K = K * np.eye(m)
-    elif K.ndim == 1:
+    elif K.ndim == 1 and K.shape == (m,):
         K = np.diag(K)
     if K.shape != (m, m):
         raise ValueError(f"{name} must be a scalar, a vector of {m} gains or an {m} × {m} matrix; got shape {K.shape}")
+    if not np.all(np.isfinite(K)):
+        raise ValueError(f"{name} must be finite; got {K.tolist()}")
     if not np.allclose(K, K.T) or np.min(np.linalg.eigvalsh(0.5 * (K + K.T))) <= 0:
         raise ValueError(f"{name} must be symmetric positive definite, or the error does not converge "
                          f"(your CLIK would diverge); got eigenvalues {np.round(np.linalg.eigvals(K), 4).tolist()}")
     return K
 
 
-def _kinematics(arm, fast):
-    """f(q) → (T_e 3×4, J 6×n): generated code (cached on the arm) when ``fast``, else the generic DH chain."""
-    if not fast:
-        return lambda q: (arm.fkine(q)[:3], arm.jacobian(q))
-    if getattr(arm, "_compiled_kinematics", None) is None:
-        from . import symbolic  # sympy only when a fast CLIK is first asked for
+@dataclass
+class _Run:
+    """One run's data: the arm's kinematics, the task, the gains and the reference sampled on the grid."""
 
-        arm._compiled_kinematics = symbolic.compile_kinematics(arm)
-    return arm._compiled_kinematics
+    arm: object
+    task: Task
+    scheme: str
+    kin: object
+    K: list
+    KD: list | None
+    dt: float
+    t: np.ndarray
+    x_d: list
+    xdot_d: list
+    xddot_d: list | None
+    R_d: list | None
+    w_d: list | None
+    secondary: object
+    k0: float
+    damping: float
+    q: list = field(default_factory=list)  # the configuration of the step under way, for messages
 
+    def __post_init__(self):
+        reach = self.arm.reach()
+        self.max_step = [MAX_STEP if r else reach for r in self.arm.revolute.tolist()]
+        self.min_step = min(self.max_step)
+        K = np.array(self.K)
+        self.K_diagonal = np.diag(K).tolist() if np.array_equal(K, np.diag(np.diag(K))) else None
 
-def _inverse3(G):
-    """Inverse and a condition estimate of a 2×2 or 3×3 matrix by the adjugate (Python floats: no numpy overhead)."""
-    if len(G) == 2:
-        (a, b), (c, d) = G
-        det = a * d - b * c
-        adj = [[d, -b], [-c, a]]
-    else:
-        (a, b, c), (d, e, f), (g, h, i) = G
-        adj = [[e * i - f * h, c * h - b * i, b * f - c * e],
-               [f * g - d * i, a * i - c * g, c * d - a * f],
-               [d * h - e * g, b * g - a * h, a * e - b * d]]
-        det = a * adj[0][0] + b * adj[1][0] + c * adj[2][0]
-    if det == 0.0:
-        return None, math.inf
-    inv = [[x / det for x in row] for row in adj]
-    g, h = sum(G, []), sum(inv, [])  # entries; n max|G| max|G⁻¹| bounds the 1-norm condition number within n
-    return inv, len(G) * max(max(g), -min(g)) * max(max(h), -min(h))
+    def pose(self, q):
+        """(T_e as 12 floats, row-major 3 × 4; J as 6 rows of n floats) at q."""
+        return self.kin(*q)
 
+    def measure(self, k, Tf, J, feedback=True):
+        """At step k: x_e, e = x_d − x_e, the Jacobian the scheme inverts, u (q̇ = J⁻¹ u) and the error angle."""
+        task, xd = self.task, self.x_d[k]
+        if task.name != "pose":
+            x = [Tf[i] for i in task.translation]
+            if task.yaw is not None:
+                ref = xd[task.yaw]
+                x.append(ref + (math.atan2(Tf[4], Tf[0]) - ref + math.pi) % (2 * math.pi) - math.pi)
+            e = [a - b for a, b in zip(xd, x, strict=True)]
+            JA = [J[r] for r in task.rows]
+            u = self._command(k, e, feedback)
+            return x, e, JA, u, None
+        R_e = [Tf[0:3], Tf[4:7], Tf[8:11]]
+        M = _relative_rotation(R_e, self.R_d[k])
+        v = _vex2(M)
+        angle = _error_angle(M, v)
+        p = [Tf[3], Tf[7], Tf[11]]
+        e_p = [xd[i] - p[i] for i in range(3)]
+        if task.orientation_error == "euler_zyz":
+            phi = nearest_euler_zyz(np.array(R_e), np.array(xd[3:])).tolist()
+            if abs(math.sin(phi[1])) < EULER_SINGULAR_TOL:
+                raise SingularityError(f"representation singularity at t = {self.t[k]:.4f} s, q = "
+                                       f"{np.round(self.q, 4).tolist()}: the ZYZ "
+                                       "angles of R_e have sin ϑ = 0, so J_A = T_A⁻¹ J does not exist (the arm itself "
+                                       "may be fine); use orientation_error='angle_axis' or 'quaternion'")
+            x = p + phi
+            e = e_p + [xd[i] - phi[i - 3] for i in range(3, 6)]
+            Tinv = np.linalg.inv(dk.T_euler(np.array(phi)))
+            JA = J[:3] + (Tinv @ np.array(J[3:])).tolist()  # J_A = T_A⁻¹(φ_e) J, eq. (3.66)
+            return x, e, JA, self._command(k, e, feedback), angle
+        if task.orientation_error == "angle_axis":
+            e_o, L = _angle_axis(M, v)
+        else:
+            e_o, L = _quaternion(M, v), None
+        e = e_p + e_o
+        Ke = _matvec(self.K, e) if feedback else [0.0] * 6
+        w_o = self.w_d[k]
+        if L is None:
+            u_o = [w + c for w, c in zip(w_o, Ke[3:], strict=True)]
+        else:  # ω = L⁻¹(Lᵀ ω_d + K_O e_O), eq. (3.88)
+            u_o = _solve(L, [a + c for a, c in zip(_tmatvec(L, w_o), Ke[3:], strict=True)])[0]
+            if u_o is None:
+                raise SingularityError(f"L is singular at q = {np.round(self.q, 4).tolist()}: the angle/axis error is "
+                                       "at a half turn; use orientation_error='quaternion'")
+        u = [self.xdot_d[k][i] + Ke[i] for i in range(3)] + u_o
+        return p + list(xd[3:]), e, J, u, angle
 
-def _inverse(G, t, q, arm, what):
-    """G⁻¹, or SingularityError (naming t, q and the kind) where G is singular to round-off (1-norm condition)."""
-    if len(G) <= 3:
-        Ginv, cond = _inverse3(G.tolist())
-        Ginv = np.array(Ginv) if Ginv is not None else None
-    else:
-        try:
-            Ginv = np.linalg.inv(G)
-            cond = np.abs(G).sum(axis=0).max() * np.abs(Ginv).sum(axis=0).max()
-        except np.linalg.LinAlgError:
-            cond = math.inf
-    if 1.0 / NEAR_SINGULAR_TOL < cond < 1.0 / SINGULAR_TOL:
-        warn(f"{what} is close to a singularity at t = {t:.4f} s (condition number ≈ {cond:.2g}): the joint "
-                      "velocities are large; consider scheme='dls'", KinematicSingularityWarning)
-    if not cond < 1.0 / SINGULAR_TOL:
-        kinds = dk.singularities(arm, q, tol=1e-6) if arm.spec else []
+    def _command(self, k, e, feedback):
+        """u = ẋ_d + K e (ẋ_d alone without feedback)."""
+        if not feedback:
+            return list(self.xdot_d[k])
+        if self.K_diagonal is not None:
+            return [a + g * b for a, g, b in zip(self.xdot_d[k], self.K_diagonal, e, strict=True)]
+        return [a + b for a, b in zip(self.xdot_d[k], _matvec(self.K, e), strict=True)]
+
+    def inverse(self, k, G, b, what):
+        """G⁻¹ b under the one singularity policy (:func:`robmod.differential.conditioning`)."""
+        x, ratio = _solve(G, b)
+        if ratio < dk.NEAR_SINGULAR_TOL:
+            dk.conditioning(ratio, what, self._where(k))
+        return x
+
+    def _where(self, k):
+        kinds = dk.singularities(self.arm, self.q, tol=1e-6) if self.arm.singularity_expressions else []
         named = f" ({', '.join(kinds)} singularity)" if kinds else ""
-        raise SingularityError(f"{what} is singular at t = {t:.4f} s, q = {np.round(q, 4).tolist()}{named}; "
-                               "use scheme='dls' to pass through a singularity")
-    return Ginv
+        return f" at t = {self.t[k]:.4f} s, q = {np.round(self.q, 4).tolist()}{named}"
 
 
-def _check_run(arm, tk, scheme, q, T, dt, secondary, k0, damping):
-    """The combinations of arguments that cannot run, each refused with the reason."""
-    m, n = tk.m, arm.n
+# --- the schemes: one step each, q̇ from (J_A, e, u) ----------------------------------------------------------
+
+def _open_loop(run, k, q, qdot, JA, e, u):
+    """q̇ = J_A⁻¹ ẋ_d, eq. (3.70) (u is ẋ_d: no feedback)."""
+    return run.inverse(k, JA, u, "J_A⁻¹"), None
+
+
+def _inverse(run, k, q, qdot, JA, e, u):
+    """q̇ = J_A⁻¹ (ẋ_d + K e), eq. (3.72)."""
+    return run.inverse(k, JA, u, "J_A⁻¹"), None
+
+
+def _pseudo_inverse(run, k, q, qdot, JA, e, u):
+    """q̇ = J_A† (ẋ_d + K e) + (I − J_A† J_A) k₀ (∂w/∂q)ᵀ, eq. (3.54) with (3.72); J† from the SVD."""
+    Jp = dk.pinv(np.array(JA))
+    qd = Jp @ np.array(u)
+    if run.secondary is not None:
+        g = run.k0 * run.secondary.gradient(np.array(q))
+        qd = qd + g - Jp @ (np.array(JA) @ g)
+    return qd.tolist(), None
+
+
+def _transpose(run, k, q, qdot, JA, e, u):
+    """q̇ = J_Aᵀ K e, eq. (3.79): stable for Δt λ_max(J_A J_Aᵀ K) < 2 (a ConvergenceWarning where it is not)."""
+    Ke = _matvec(run.K, e)
+    G = np.array(_gram(JA)) @ np.array(run.K)
+    if run.dt * np.trace(G) >= 2:  # the trace bounds λ_max: look closer only then
+        lam = float(np.max(np.linalg.eigvals(G).real))
+        if run.dt * lam > 2:
+            warnings.warn(f"the transpose scheme is unstable at t = {run.t[k]:.4f} s: Δt λ_max(J Jᵀ K) = "
+                          f"{run.dt * lam:.3g} > 2 (the error grows there): lower K or Δt", ConvergenceWarning,
+                          stacklevel=2)
+    return _tmatvec(JA, Ke), None
+
+
+def _dls(run, k, q, qdot, JA, e, u):
+    """q̇ = J_Aᵀ (J_A J_Aᵀ + k² I)⁻¹ (ẋ_d + K e), eq. (3.59): defined at every configuration."""
+    y, _ = _solve(_gram(JA, run.damping**2), u)
+    return _tmatvec(JA, y), None
+
+
+def _second_order(run, k, q, qdot, JA, e, u):
+    """q̈ = J_A⁻¹ (ẍ_d + K_D ė + K_P e − J̇_A q̇), eq. (3.96), ė = ẋ_d − J_A q̇; J̇_A q̇ by a directional difference."""
+    h = DIRECTIONAL_STEP
+    Jp, Jm = (run.measure(k, *run.pose([a + s * h * b for a, b in zip(q, qdot, strict=True)]), False)[2]
+              for s in (1, -1))
+    Jdot_qdot = [(a - b) / (2 * h) for a, b in zip(_matvec(Jp, qdot), _matvec(Jm, qdot), strict=True)]
+    edot = [a - b for a, b in zip(run.xdot_d[k], _matvec(JA, qdot), strict=True)]
+    rhs = [a + b + c - d for a, b, c, d in zip(run.xddot_d[k], _matvec(run.KD, edot), _matvec(run.K, e), Jdot_qdot,
+                                                strict=True)]
+    return qdot, run.inverse(k, JA, rhs, "J_A⁻¹")
+
+
+_STEPS = {"open_loop": _open_loop, "inverse": _inverse, "pseudo_inverse": _pseudo_inverse, "transpose": _transpose,
+          "dls": _dls, "second_order": _second_order}
+
+
+# --- the run ------------------------------------------------------------------------------------------------------
+
+def _grid(T, dt):
+    """t_k = k Δt, k = 0 … N with N Δt = T (a whole number of steps)."""
+    for name, value in (("T", T), ("dt", dt)):
+        if isinstance(value, bool) or not isinstance(value, (int, float, np.integer, np.floating)):
+            raise TypeError(f"{name} must be a number of seconds; got {value!r}")
+        if not (math.isfinite(value) and value > 0):
+            raise ValueError(f"{name} must be a positive, finite number of seconds; got {value}")
+    if dt > T:
+        raise ValueError(f"need dt ≤ T; got T = {T}, dt = {dt}")
+    steps = T / dt
+    N = round(steps)
+    if abs(steps - N) > 1e-9 * max(steps, 1.0):
+        raise ValueError(f"T must be a whole number of steps dt: T/dt = {steps:.6g}; choose dt = T/{N} = {T / N:.6g} "
+                         "(or another T)")
+    return np.arange(N + 1) * (T / N)
+
+
+def _reference(ref, t, task, arm):
+    """x_d, ẋ_d, ẍ_d on the grid (finite: Reference.sample checks), of the task's width and within the arm's reach."""
+    x_d, xdot_d, xddot_d = ref.sample(t)
+    if x_d.shape[1] != task.m:
+        raise ValueError(f"the reference gives {x_d.shape[1]} components; task '{task.name}' needs {task.m}")
+    p = x_d[:, task.position]
+    if p.shape[1]:
+        o = arm.base[: p.shape[1], 3]
+        dist = np.linalg.norm(p - o, axis=1)
+        reach = arm.reach()
+        if np.any(dist > reach * (1 + 1e-9)):
+            k = int(np.argmax(dist > reach * (1 + 1e-9)))
+            raise ValueError(f"the reference leaves the reach of {arm.label} at t = {t[k]:.4f} s: its position "
+                             f"{np.round(p[k], 4).tolist()} is {dist[k]:.4g} m from the base, beyond the longest "
+                             f"stretch of the arm ({reach:.4g} m); no scheme can follow it")
+    return x_d, xdot_d, xddot_d
+
+
+def _kinematics(arm, fast):
+    """f(q0, …, q_{n-1}) → (T_e as 12 floats, J as 6 rows): the arm's generated code, or the numpy DH chain."""
+    if not fast:
+        def generic(*q):
+            return arm.fkine(q)[:3].ravel().tolist(), arm.jacobian(q).tolist()
+        return generic
+    try:
+        compiled = arm.compiled()
+    except ImportError as exc:
+        raise ImportError(f"clik.simulate(fast=True) generates the arm's kinematics code with sympy, which failed to "
+                          f"import ({exc}): install sympy, or pass fast=False (the numpy DH chain, ~10× slower)") from None
+    return compiled.flat
+
+
+def _setup(arm, ref, q0, scheme, task, K, T, dt, secondary, k0, orientation_error, KD, damping, fast):
+    """Check the arguments, prepare the task and sample the reference on the grid: a _Run and q_0."""
+    choice(scheme, SCHEMES, "scheme")
+    task = Task(task or dk.task_of(arm), orientation_error)
+    q = arm.check_q(q0, "q0")
+    m, n = task.m, arm.n
     if q.ndim != 1:
         raise ValueError(f"q0 must be one configuration of {n} joints; got shape {q.shape}")
-    if not (T > 0 and dt > 0 and dt <= T):
-        raise ValueError(f"need 0 < dt ≤ T; got T = {T}, dt = {dt}")
-    if scheme in ("inverse", "second_order") and m != n:
-        raise ValueError(f"scheme '{scheme}' needs a square J_A (m = n); task '{tk.name}' has m = {m}, the arm n = "
-                         f"{n}: use 'pseudo_inverse' (or 'transpose', 'dls') for a redundant arm")
+    if scheme in ("inverse", "open_loop", "second_order") and m != n:
+        raise ValueError(f"scheme '{scheme}' needs a square J_A (m = n); task '{task.name}' has m = {m}, the arm "
+                         f"n = {n}: use 'pseudo_inverse' (or 'transpose', 'dls') for a redundant arm")
     if m > n:
-        raise ValueError(f"task '{tk.name}' has m = {m} > n = {n} joints: the arm cannot follow it")
+        raise ValueError(f"task '{task.name}' has m = {m} > n = {n} joints: the arm cannot follow it")
+    for name, value in (("k0", k0), ("damping", damping)):
+        if isinstance(value, bool) or not isinstance(value, (int, float, np.integer, np.floating)) \
+                or not math.isfinite(value) or value < 0:
+            raise ValueError(f"{name} must be a finite number ≥ 0; got {value!r}")
     if secondary is not None and (scheme != "pseudo_inverse" or not k0 > 0):
         raise ValueError("a secondary objective needs scheme='pseudo_inverse' and k0 > 0 "
                          f"(got scheme={scheme!r}, k0={k0})")
-    if scheme == "second_order" and tk.orientation_error in ("angle_axis", "quaternion"):
+    if scheme == "second_order" and task.orientation_error in ("angle_axis", "quaternion"):
         raise ValueError("scheme 'second_order' works with an analytical Jacobian: use orientation_error='euler_zyz'")
     if scheme == "dls" and not damping > 0:
         raise ValueError(f"the damping factor must be positive; got {damping}")
+    t = _grid(T, dt)
+    dt = float(t[1] - t[0])
+    K = _gain(np.eye(m) if K is None else K, m, "K")
+    if scheme in ("inverse", "pseudo_inverse", "dls") and np.max(np.linalg.eigvalsh(K)) * dt >= 2:
+        raise ValueError(f"the Euler step is unstable for this gain: e_(k+1) = (I − K Δt) e_k needs λ_max(K) Δt < 2; "
+                         f"got {np.max(np.linalg.eigvalsh(K)) * dt:.3g}: lower K or dt")
+    KD = _gain(2 * np.sqrt(np.diag(K)) if KD is None else KD, m, "KD") if scheme == "second_order" else None
+    x_d, xdot_d, xddot_d = _reference(ref, t, task, arm)
+    if scheme == "second_order" and xddot_d is None:
+        raise ValueError("scheme 'second_order' needs the reference's xddot")
+    R_d = w_d = None
+    if task.name == "pose":
+        R_d = ori.euler_zyz_to_rot(x_d[:, 3:]).tolist()
+        w_d = np.einsum("kij,kj->ki", dk.T_euler(x_d[:, 3:]), xdot_d[:, 3:]).tolist()
+    run = _Run(arm, task, scheme, _kinematics(arm, fast), K.tolist(), None if KD is None else KD.tolist(), dt, t,
+               x_d.tolist(), xdot_d.tolist(), None if xddot_d is None else xddot_d.tolist(), R_d, w_d, secondary,
+               float(k0), float(damping))
+    return run, q.tolist()
 
 
-def _first_order(scheme, JA, u, Ke, damping, secondary, k0, t, q, arm):
-    """q̇ of a first-order scheme: J_Aᵀ K e, J_A* u (DLS), J_A⁻¹ u, or J_A† u + (I − J_A†J_A) k₀ ∇w."""
-    if scheme == "transpose":
-        return JA.T @ Ke
-    if scheme == "dls":
-        return dk.dls(JA, damping) @ u
-    if JA.shape[0] == JA.shape[1]:
-        return _inverse(JA, t, q, arm, "J_A") @ u
-    Jp = JA.T @ _inverse(JA @ JA.T, t, q, arm, "J_A J_Aᵀ")
-    if secondary is None:
-        return Jp @ u
-    g = secondary.gradient(q)
-    return Jp @ u + k0 * (g - Jp @ (JA @ g))
-
-
-def _check_step(qd, dt, t):
-    """Stop a run whose Euler step has blown up, with the reason (the gain is too high for Δt)."""
-    step = np.abs(qd).max() * dt
-    if not step < 1e3:  # a step of a thousand radians (or metres), or no number at all
-        raise ValueError(f"the CLIK diverged at t = {t:.4f} s (|q̇| Δt = {step:.3g}): the Euler step Δt = {dt} is "
-                         "too long for the gain K (for the transpose, Δt λ_max(J Jᵀ K) must stay below 2): "
-                         "lower K or Δt")
+def _check_step(run, k, qd):
+    """Stop a run whose Euler step has blown up (a joint turning by more than MAX_STEP in one step), with the reason."""
+    dt = run.dt
+    if max(map(abs, qd)) * dt <= run.min_step or all(abs(v) * dt <= limit
+                                                      for v, limit in zip(qd, run.max_step, strict=True)):
+        return
+    i = next(i for i, (v, limit) in enumerate(zip(qd, run.max_step, strict=True)) if not abs(v) * dt <= limit)
+    v, unit = qd[i], "rad" if run.arm.revolute[i] else "m"
+    raise DivergenceError(f"the CLIK diverged at t = {run.t[k]:.4f} s: {run.arm.joint_names[i]} would move by "
+                          f"{abs(v) * dt:.3g} {unit} in one Euler step (q̇ = {v:.3g}, Δt = {dt:g}): "
+                          "the gain is too high for Δt (for the transpose, Δt λ_max(J Jᵀ K) must stay below 2), or "
+                          "the path asks for more than the arm can do")
 
 
 def simulate(arm, ref, q0, scheme="inverse", task=None, K=None, T=4.0, dt=1e-3, secondary=None, k0=0.0,
              orientation_error="euler_zyz", KD=None, damping=0.1, fast=True):
-    """Run a CLIK scheme (book 3.7) from q0 along the reference ``ref`` for 0 ≤ t ≤ T: a :class:`Result`.
+    """Run a CLIK scheme (book 3.7) from q0 along the reference ``ref`` for 0 ≤ t ≤ T.
 
-    ``task`` names the task space (default: the robot file's); ``K`` is the gain (K_P for ``second_order``,
-    with ``KD``); ``secondary`` an objective from :mod:`robmod.objectives` climbed with gain ``k0`` by the
-    pseudo-inverse; ``damping`` the k of DLS. A singular J_A⁻¹ raises SingularityError naming t and q.
+    Parameters
+    ----------
+    arm : SerialArm
+        The manipulator.
+    ref : robmod.trajectory.Reference
+        x_d(t), ẋ_d(t) (and ẍ_d(t) for ``second_order``) in the task space.
+    q0 : array_like, shape (n,)
+        The initial configuration [rad, m].
+    scheme : {"open_loop", "inverse", "pseudo_inverse", "transpose", "second_order", "dls"}
+    task : str, optional
+        The task space (:data:`robmod.differential.TASKS`); default the robot file's.
+    K, KD : float, array_like (m,) or (m, m), optional
+        The gain (K_P for ``second_order``, with K_D, default 2 √K_P) [1/s, 1/s²].
+    T, dt : float
+        Duration and Euler step [s]; T must be a whole number of steps.
+    secondary, k0 : Objective, float
+        A secondary objective (:mod:`robmod.objectives`) climbed with gain k₀ by the pseudo-inverse.
+    orientation_error : {"euler_zyz", "angle_axis", "quaternion"}
+        How a 6-D pose's orientation error is measured.
+    damping : float
+        The k of DLS.
+    fast : bool
+        Use the arm's generated kinematics (needs sympy once per arm) rather than the numpy DH chain.
+
+    Returns
+    -------
+    Result
+        The run on the grid t_k = k Δt.
+
+    Raises
+    ------
+    ValueError, TypeError
+        A bad argument (each message names it); a reference that leaves the arm's reach or is not finite.
+    SingularityError
+        J_A⁻¹ at a singularity (the message names t, q and the kind), with ``err.result`` up to there.
+    DivergenceError
+        A run that blew up, with ``err.result`` up to the last good step.
+
+    Warnings are gathered over the run and each kind is issued once, with the first time it happened.
     """
-    choice(scheme, SCHEMES, "scheme")
-    task = task or dk.task_of(arm)
-    choice(task, tuple(dk.TASKS), "task")
-    if task == "pose":
-        choice(orientation_error, ORIENTATION_ERRORS, "orientation_error")
-    tk = _Task(task, orientation_error)
-    q = arm.check_q(q0, "q0").copy()
-    _check_run(arm, tk, scheme, q, T, dt, secondary, k0, damping)
-    m, n = tk.m, arm.n
-    K = _gain(np.diag([1.0] * m) if K is None else K, m, "K")
-    KD = _gain(2 * np.sqrt(np.diag(K)) if KD is None else KD, m, "KD") if scheme == "second_order" else None
-
-    N = int(round(T / dt))
-    t = np.arange(N + 1) * dt
-    xd_all, xdot_all, xddot_all = ref.sample(t)
-    if xd_all.shape[1] != m:
-        raise ValueError(f"the reference gives {xd_all.shape[1]} components; task '{task}' needs {m}")
-    if scheme == "second_order" and xddot_all is None:
-        raise ValueError("scheme 'second_order' needs the reference's xddot")
-    kin = _kinematics(arm, fast)
-    tk.prepare(xd_all, xdot_all)
-    Q, QD = np.empty((N + 1, n)), np.empty((N + 1, n))
-    X, E = np.empty((N + 1, m)), np.empty((N + 1, m))
-    Rs = np.empty((N + 1, 3, 3)) if tk.pose else None
-    qd = np.zeros(n)
+    run, q = _setup(arm, ref, q0, scheme, task, K, T, dt, secondary, k0, orientation_error, KD, damping, fast)
+    step, N, dt = _STEPS[scheme], len(run.t) - 1, run.dt
     feedback = scheme != "open_loop"
-    if scheme == "second_order":  # start on the path's velocity: q̇_0 = J_A⁻¹(q_0) ẋ_d(0)
-        Te, J = kin(q)
-        JA = tk.errors(0, Te, J, tk.measure(Te, xd_all[0]), xd_all[0], xdot_all[0], K, False)[1]
-        qd = _inverse(JA, 0.0, q, arm, "J_A") @ xdot_all[0]
-    try:
-        for k in range(N + 1):
-            Te, J = kin(q)
-            x = tk.measure(Te, xd_all[k])
-            e, JA, u = tk.errors(k, Te, J, x, xd_all[k], xdot_all[k], K, feedback)
-            if scheme == "second_order":
-                h = 1e-6  # J̇_A q̇ by a directional difference of J_A(q ± h q̇), with φ_e taken there
-                Jp, Jm = (tk.errors(k, Ts, Js, tk.measure(Ts, xd_all[k]), xd_all[k], xdot_all[k], K, False)[1]
-                          for Ts, Js in (kin(q + h * qd), kin(q - h * qd)))
-                edot = xdot_all[k] - JA @ qd
-                qdd = _inverse(JA, t[k], q, arm, "J_A") @ (xddot_all[k] + KD @ edot + K @ e - (Jp - Jm) @ qd / (2 * h))
-            else:
-                qd = _first_order(scheme, JA, u, K @ e, damping, secondary, k0, t[k], q, arm)
-            _check_step(qd, dt, t[k])
-            Q[k], QD[k], X[k], E[k] = q, qd, x, e
-            if tk.pose:
-                Rs[k] = Te[:3, :3]
-            if k < N:
-                q = q + qd * dt
-                if scheme == "second_order":
-                    qd = qd + qdd * dt
-    except _RepresentationSingular:
-        raise SingularityError(f"representation singularity at t = {t[k]:.4f} s, q = {np.round(q, 4).tolist()}: "
-                               "the ZYZ angles of R_e have sin ϑ = 0, so J_A = T_A⁻¹ J does not exist (the arm itself "
-                               "may be fine); use orientation_error='angle_axis' or 'quaternion'") from None
-    if tk.pose and tk.orientation_error != "euler_zyz":
-        X[:, 3:] = _nearest_zyz(Rs, xd_all[:, 3:])
-    w = secondary.value(Q) if secondary is not None else None
-    return Result(t, Q, QD, X, xd_all, E, scheme, task, tk.orientation_error, w, tk.position, tk.orientation)
+    Q, QD, X, E, A = [], [], [], [], []
+    qdot = [0.0] * arm.n
+    error = None
+    with warnings.catch_warnings(record=True) as caught:
+        warnings.simplefilter("always")
+        try:
+            if scheme == "second_order":  # start on the path's velocity: q̇_0 = J_A⁻¹(q_0) ẋ_d(0)
+                run.q = q
+                JA0 = run.measure(0, *run.pose(q), False)[2]
+                qdot = run.inverse(0, JA0, run.xdot_d[0], "J_A⁻¹")
+            for k in range(N + 1):
+                run.q = q
+                Tf, J = run.pose(q)
+                x, e, JA, u, angle = run.measure(k, Tf, J, feedback)
+                qdot, qddot = step(run, k, q, qdot, JA, e, u)
+                _check_step(run, k, qdot)
+                Q.append(q)
+                QD.append(qdot)
+                X.append(x)
+                E.append(e)
+                A.append(angle)
+                if k < N:
+                    q = [a + b * dt for a, b in zip(q, qdot, strict=True)]
+                    if qddot is not None:
+                        qdot = [a + b * dt for a, b in zip(qdot, qddot, strict=True)]
+        except (SingularityError, DivergenceError) as err:
+            err.result = _result(run, Q, QD, X, E, A) if Q else None
+            error = err
+    _reissue(caught, run, A)
+    if error is not None:
+        raise error
+    return _result(run, Q, QD, X, E, A)
+
+
+def _reissue(caught, run, angles):
+    """Each kind of warning of the run once, the first of its kind, with how many steps had one like it."""
+    first = {}
+    for w in caught:
+        key = (w.category, str(w.message).split(" at t = ")[0])
+        first.setdefault(key, [w, 0])[1] += 1
+    if run.task.orientation_error == "angle_axis" and angles and max(a for a in angles if a is not None) > \
+            ANGLE_AXIS_RANGE:
+        k = next(i for i, a in enumerate(angles) if a > ANGLE_AXIS_RANGE)
+        warnings.warn(f"the orientation error exceeds π/2 (ϑ = {angles[k]:.4g} rad at t = {run.t[k]:.4f} s), where the "
+                      "angle/axis error r sin ϑ shrinks again as ϑ grows: the run may settle up to a half turn away "
+                      "(orientation_error_norm shows the true angle); use orientation_error='quaternion'",
+                      ConvergenceWarning, stacklevel=3)
+    for (category, _), (w, count) in first.items():
+        more = f" (and at {count - 1} more steps)" if count > 1 else ""
+        warnings.warn(f"{w.message}{more}", category, stacklevel=3)
+
+
+def _result(run, Q, QD, X, E, A):
+    task, n = run.task, len(Q)
+    X = np.array(X)
+    if task.name == "pose" and task.orientation_error != "euler_zyz":
+        R_e = run.arm.fkine(np.array(Q))[:, :3, :3]
+        X[:, 3:] = nearest_euler_zyz(R_e, np.array(run.x_d[:n])[:, 3:])
+    w = run.secondary.value(np.array(Q)) if run.secondary is not None else None
+    angle = np.array(A, dtype=float) if task.name == "pose" else None
+    return Result(run.t[:n], np.array(Q), np.array(QD), X, np.array(run.x_d[:n]), np.array(E), run.scheme, task.name,
+                  task.orientation_error, w, task.position, task.orientation, angle)

@@ -16,7 +16,7 @@ import warnings
 import numpy as np
 
 from . import orientation as ori
-from ._checks import choice, vectors, warn
+from ._checks import choice, real_array, vectors, warn
 from .errors import KinematicSingularityWarning, RepresentationSingularityWarning, SingularityError
 from .robots import evaluate
 
@@ -29,16 +29,45 @@ TASKS = {
     "planar_pose": (0, 1, 5),
     "position_yaw": (0, 1, 2, 5),
 }
-#: Singular values below RANK_TOL × σ_max count as zero.
+#: Singular values below RANK_TOL × max(σ_max, 1) count as zero: there J⁻¹ and J† do not exist (SingularityError).
 RANK_TOL = 1e-10
-_REPRESENTATIONS = ("zyz", "rpy")
+#: Below NEAR_SINGULAR_TOL × max(σ_max, 1) the inverse exists but has huge entries (KinematicSingularityWarning).
+NEAR_SINGULAR_TOL = 1e-6
+_REPRESENTATIONS = ("euler_zyz", "rpy")
+_LABELS = {"euler_zyz": "ZYZ Euler angles", "rpy": "RPY angles"}
+
+
+def jacobian_matrix(J, name="J"):
+    """``J`` as a finite real float array of shape (..., m, n); refused before any LAPACK call otherwise."""
+    arr = real_array(J, name, "a Jacobian: an array of shape (..., m, n)")
+    if arr.ndim < 2 or 0 in arr.shape[-2:]:
+        raise ValueError(f"{name} must be a matrix of shape (..., m, n) with m, n ≥ 1; got shape {arr.shape}")
+    if not np.all(np.isfinite(arr)):
+        raise ValueError(f"{name} must be finite; it contains inf or nan")
+    return arr
+
+
+def conditioning(ratio, what, where=""):
+    """The one singularity policy: SingularityError where σ_min/σ_max ≤ RANK_TOL, a warning below NEAR_SINGULAR_TOL.
+
+    ``ratio`` is σ_min / max(σ_max, 1) (or an estimate within a factor n of it, as the CLIK loop computes);
+    ``what`` names the inverse ("J⁻¹", "J_A†") and ``where`` the configuration, for the messages.
+    """
+    ratio = float(np.min(ratio))
+    if not ratio > RANK_TOL:
+        raise SingularityError(f"{what} does not exist{where}: the Jacobian is singular (σ_min/σ_max ≈ {ratio:.2g} "
+                               f"≤ {RANK_TOL:g}); use the damped least-squares inverse (scheme='dls', dk.dls) to pass "
+                               "through a singularity")
+    if ratio < NEAR_SINGULAR_TOL:
+        warn(f"{what} is close to a singularity{where} (σ_min/σ_max ≈ {ratio:.2g}): its entries, and the joint "
+             "velocities, are huge; consider the damped least-squares inverse", KinematicSingularityWarning)
 
 
 def task_jacobian(J, task):
     """The rows of J for a named task space (``TASKS``), e.g. ``planar_pose`` → [ẋ, ẏ, ω_z] of a planar arm."""
     choice(task, tuple(TASKS), "task")
-    J = np.asarray(J, dtype=float)
-    if J.ndim < 2 or J.shape[-2] != 6:
+    J = jacobian_matrix(J)
+    if J.shape[-2] != 6:
         raise ValueError(f"J must be a geometric Jacobian of shape (..., 6, n); got shape {J.shape}")
     return J[..., list(TASKS[task]), :]
 
@@ -57,7 +86,7 @@ def numerical_jacobian(arm, q, h=1e-6):
     return np.column_stack(cols)
 
 
-def T_euler(phi, representation="zyz"):
+def T_euler(phi, representation="euler_zyz"):
     """T(φ) with ω = T(φ) φ̇, eq. (3.64): ZYZ [[0, −sφ, cφ sϑ], [0, cφ, sφ sϑ], [1, 0, cϑ]], or RPY."""
     choice(representation, _REPRESENTATIONS, "representation")
     phi = vectors(phi, 3, "phi")
@@ -65,14 +94,14 @@ def T_euler(phi, representation="zyz"):
     cf, sf, ct, st = np.cos(f), np.sin(f), np.cos(t), np.sin(t)
     T = np.zeros(phi.shape + (3,))
     T[..., 0, 1], T[..., 1, 1], T[..., 2, 0] = -sf, cf, 1.0
-    if representation == "zyz":  # ω = z φ̇ + R_z(φ) y ϑ̇ + R_z(φ) R_y(ϑ) z ψ̇
+    if representation == "euler_zyz":  # ω = z φ̇ + R_z(φ) y ϑ̇ + R_z(φ) R_y(ϑ) z ψ̇
         T[..., 0, 2], T[..., 1, 2], T[..., 2, 2] = cf * st, sf * st, ct
     else:  # RPY R_z(φ) R_y(ϑ) R_x(ψ): ω = z φ̇ + R_z(φ) y ϑ̇ + R_z(φ) R_y(ϑ) x ψ̇
         T[..., 0, 2], T[..., 1, 2], T[..., 2, 2] = cf * ct, sf * ct, -st
     return T
 
 
-def T_A(phi, representation="zyz"):
+def T_A(phi, representation="euler_zyz"):
     """T_A(φ) = diag(I, T(φ)), eq. (3.65), so that J = T_A(φ) J_A."""
     T = T_euler(phi, representation)
     out = np.zeros(T.shape[:-2] + (6, 6))
@@ -81,14 +110,14 @@ def T_A(phi, representation="zyz"):
     return out
 
 
-def euler_angles(R, representation="zyz", branch="positive"):
+def euler_angles(R, representation="euler_zyz", branch="positive"):
     """φ_e of R in the chosen representation (ZYZ or RPY), with its branch."""
     choice(representation, _REPRESENTATIONS, "representation")
-    convert = ori.rot_to_euler_zyz if representation == "zyz" else ori.rot_to_rpy
+    convert = ori.rot_to_euler_zyz if representation == "euler_zyz" else ori.rot_to_rpy
     return convert(R, branch)
 
 
-def analytical_jacobian(arm, q, representation="zyz", branch="positive", warn_below=1e-6):
+def analytical_jacobian(arm, q, representation="euler_zyz", branch="positive", warn_below=1e-6):
     """J_A(q) = T_A⁻¹(φ_e) J(q), eq. (3.66): rows [ṗ_e; φ̇_e] for φ_e in ZYZ or RPY angles.
 
     Near a representation singularity (sin ϑ = 0 for ZYZ, cos ϑ = 0 for RPY) T(φ) is ill-conditioned: a
@@ -101,10 +130,10 @@ def analytical_jacobian(arm, q, representation="zyz", branch="positive", warn_be
         warnings.simplefilter("ignore", RepresentationSingularityWarning)
         phi = euler_angles(T[..., :3, :3], representation, branch)
     det = np.abs(np.linalg.det(T_euler(phi, representation)))
-    what = "sin ϑ" if representation == "zyz" else "cos ϑ"
+    what = "sin ϑ" if representation == "euler_zyz" else "cos ϑ"
     if np.any(det < ori.SINGULAR_TOL):
         i = np.unravel_index(np.argmin(det), det.shape) if det.ndim else ()
-        raise SingularityError(f"the analytical Jacobian ({representation.upper()}) does not exist at q = "
+        raise SingularityError(f"the analytical Jacobian ({_LABELS[representation]}) does not exist at q = "
                                f"{np.round(q[i], 6).tolist()}: {what} = 0 makes T(φ) singular (representation "
                                f"singularity); use the geometric Jacobian or another representation")
     if np.any(det < warn_below):
@@ -115,86 +144,92 @@ def analytical_jacobian(arm, q, representation="zyz", branch="positive", warn_be
 
 def singular_values(J):
     """Singular values σ₁ ≥ … ≥ σ_min(m,n) of J, batched."""
-    return np.linalg.svd(np.asarray(J, dtype=float), compute_uv=False)
+    return np.linalg.svd(jacobian_matrix(J), compute_uv=False)
+
+
+def _relative(s):
+    """σ / max(σ₁, 1): singular values relative to the largest (absolute when σ₁ < 1)."""
+    return s / np.maximum(s[..., :1], 1.0)
 
 
 def rank(J, tol=RANK_TOL):
     """ϱ(J): the number of singular values above ``tol`` × σ₁ (absolute ``tol`` when σ₁ < 1), batched."""
-    s = singular_values(J)
-    scale = np.maximum(s[..., :1], 1.0)
-    return np.sum(s > tol * scale, axis=-1)
+    return np.sum(_relative(singular_values(J)) > tol, axis=-1)
+
+
+def _one(J):
+    J = jacobian_matrix(J)
+    if J.ndim != 2:
+        raise ValueError(f"J must be one m × n matrix here; got shape {J.shape}")
+    return J
 
 
 def range_space(J, tol=RANK_TOL):
     """An orthonormal basis of R(J) as columns, shape (m, ϱ); dim R(J) = ϱ(J) (Sec. 3.4)."""
-    J = np.asarray(J, dtype=float)
-    U, s, _ = np.linalg.svd(J)
-    return U[:, : int(rank(J, tol))]
+    U, s, _ = np.linalg.svd(_one(J))
+    return U[:, : int(np.sum(_relative(s) > tol))]
 
 
 def null_space(J, tol=RANK_TOL):
     """An orthonormal basis of N(J) as columns, shape (n, n − ϱ); dim R(J) + dim N(J) = n (Sec. 3.4)."""
-    J = np.asarray(J, dtype=float)
-    _, s, Vt = np.linalg.svd(J)
-    return Vt[int(rank(J, tol)):].T
+    _, s, Vt = np.linalg.svd(_one(J))
+    return Vt[int(np.sum(_relative(s) > tol)):].T
 
 
 def manipulability(J):
     """w = √det(J Jᵀ), eq. (3.56): the product of the singular values (m ≤ n; 0 when m > n); 0 at a singularity."""
-    J = np.asarray(J, dtype=float)
+    J = jacobian_matrix(J)
     w = np.prod(singular_values(J), axis=-1)
     return w if J.shape[-2] <= J.shape[-1] else np.zeros_like(w)
 
 
 def velocity_ellipsoid(J):
     """Axes of the manipulability ellipsoid vᵀ(J Jᵀ)⁻¹v = 1 (Sec. 3.9): directions U (columns) and lengths σ."""
-    U, s, _ = np.linalg.svd(np.asarray(J, dtype=float))
+    U, s, _ = np.linalg.svd(jacobian_matrix(J))
     return U[..., :, : s.shape[-1]], s
 
 
-def _check_full_rank(J, what):
-    s = singular_values(J)
-    bad = s[..., -1] <= RANK_TOL * np.maximum(s[..., 0], 1.0)
-    if np.any(bad):
-        raise SingularityError(f"{what} does not exist: J is rank-deficient (σ_min = {float(np.min(s[..., -1])):.2g})"
-                               "; the configuration is singular — use dls(J, k) to pass through it")
-    if np.any(s[..., -1] < 1e-6 * np.maximum(s[..., 0], 1.0)):
-        smallest = float(np.min(s[..., -1]))
-        warn(f"J is close to singular (σ_min = {smallest:.2g}): {what} has huge entries", KinematicSingularityWarning)
-
-
 def inverse(J):
-    """J⁻¹ of a square Jacobian, eq. (3.47); SingularityError at a singularity, a warning near one."""
-    J = np.asarray(J, dtype=float)
-    if J.ndim < 2 or J.shape[-1] != J.shape[-2]:
+    """J⁻¹ of a square Jacobian, eq. (3.47); SingularityError at a singularity, a warning near one (:func:`conditioning`)."""
+    J = jacobian_matrix(J)
+    if J.shape[-1] != J.shape[-2]:
         raise ValueError(f"inverse needs a square Jacobian; got shape {J.shape} (use pinv for m < n)")
-    _check_full_rank(J, "J⁻¹")
-    return np.linalg.inv(J)
+    U, s, Vt = np.linalg.svd(J)
+    conditioning(_relative(s)[..., -1], "J⁻¹")
+    return np.swapaxes(Vt, -1, -2) @ (np.swapaxes(U, -1, -2) / s[..., :, None])
 
 
 def pinv(J):
-    """Right pseudo-inverse J† = Jᵀ(J Jᵀ)⁻¹, eq. (3.52), for m ≤ n and full row rank; batched."""
-    J = np.asarray(J, dtype=float)
-    if J.ndim < 2 or J.shape[-2] > J.shape[-1]:
+    """Right pseudo-inverse J† = Jᵀ(J Jᵀ)⁻¹, eq. (3.52), for m ≤ n and full row rank; batched.
+
+    Computed from the SVD J = U Σ Vᵀ as V Σ⁻¹ Uᵀ (never through J Jᵀ, which squares the condition number);
+    SingularityError where σ_min/σ_max ≤ RANK_TOL, a warning below NEAR_SINGULAR_TOL (:func:`conditioning`).
+    """
+    J = jacobian_matrix(J)
+    if J.shape[-2] > J.shape[-1]:
         raise ValueError(f"pinv needs an m × n Jacobian with m ≤ n; got shape {J.shape}")
-    _check_full_rank(J, "J†")
-    Jt = np.swapaxes(J, -1, -2)
-    return Jt @ np.linalg.inv(J @ Jt)
+    U, s, Vt = np.linalg.svd(J, full_matrices=False)
+    conditioning(_relative(s)[..., -1], "J†")
+    return np.swapaxes(Vt, -1, -2) @ (np.swapaxes(U, -1, -2) / s[..., :, None])
 
 
 def dls(J, k):
-    """Damped least-squares inverse J* = Jᵀ(J Jᵀ + k² I)⁻¹, eq. (3.59): defined at every configuration."""
-    J = np.asarray(J, dtype=float)
-    if not np.all(np.asarray(k) > 0):
-        raise ValueError(f"the damping factor k must be positive; got {k}")
-    Jt = np.swapaxes(J, -1, -2)
-    k2 = np.asarray(k, dtype=float)[..., None, None] ** 2
-    return Jt @ np.linalg.inv(J @ Jt + k2 * np.eye(J.shape[-2]))
+    """Damped least-squares inverse J* = Jᵀ(J Jᵀ + k² I)⁻¹, eq. (3.59): defined at every configuration.
+
+    Computed from the SVD as V diag(σ/(σ² + k²)) Uᵀ, so it is exact even where J is singular.
+    """
+    J = jacobian_matrix(J)
+    k = real_array(k, "k", "a positive damping factor")
+    if not (np.all(np.isfinite(k)) and np.all(k > 0)):
+        raise ValueError(f"the damping factor k must be positive and finite; got {k}")
+    U, s, Vt = np.linalg.svd(J, full_matrices=False)
+    gain = s / (s**2 + k[..., None] ** 2)
+    return np.swapaxes(Vt, -1, -2) @ (np.swapaxes(U, -1, -2) * gain[..., :, None])
 
 
 def null_projector(J):
     """P = I − J†J, eq. (3.54): projects joint velocities onto N(J) (internal motions)."""
-    J = np.asarray(J, dtype=float)
+    J = jacobian_matrix(J)
     return np.eye(J.shape[-1]) - pinv(J) @ J
 
 
@@ -208,9 +243,9 @@ def singularities(arm, q, tol=1e-6, task=None):
     q = arm.check_q(q)
     if q.ndim != 1:
         raise ValueError(f"singularities takes one configuration; got q of shape {q.shape}")
-    table = (arm.spec or {}).get("singularities")
+    table = arm.singularity_expressions
     if table:
-        names = {"pi": math.pi, "sin": math.sin, "cos": math.cos, "sqrt": math.sqrt, **arm.spec["parameters"]}
+        names = {"pi": math.pi, "sin": math.sin, "cos": math.cos, "sqrt": math.sqrt, **arm.parameters}
         names.update({f"q{i + arm.first_joint}": float(v) for i, v in enumerate(q)})
         return [kind for kind, expr in table.items() if abs(evaluate(expr, names)) < tol]
     J = task_jacobian(arm.jacobian(q), task or task_of(arm))
@@ -220,4 +255,4 @@ def singularities(arm, q, tol=1e-6, task=None):
 
 def task_of(arm):
     """The robot file's natural task space (``task = ...``), else 'planar_pose' for a planar arm or 'pose'."""
-    return (arm.spec or {}).get("task", "planar_pose" if arm.planar else "pose")
+    return arm.task_space

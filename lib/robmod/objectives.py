@@ -15,6 +15,7 @@ from typing import Callable
 import numpy as np
 
 from . import differential
+from .arm import jacobian_column
 
 
 @dataclass(frozen=True)
@@ -119,20 +120,20 @@ def obstacle(arm, center, radius=0.0):
     def gradient(q):
         q = arm.check_q(q)
         frames = arm.fkine_all(q)
-        z = frames[..., :3, 2]
         o = arm.points(q)  # o_0 … o_n and the end-effector (a point of link n)
         d, i, lam = _closest_on_segments(o[..., :dim], c)
-        revolute = np.array([link.revolute for link in arm.links])
-        # J_{o_k} column j (j < k): z_j × (o_k − o_j) for a revolute joint, z_j for a prismatic one
         ok = lambda k: np.take_along_axis(o, k[..., None, None], -2)[..., 0, :]  # noqa: E731
         x = (1 - lam)[..., None] * ok(i) + lam[..., None] * ok(i + 1)
-        j = np.arange(arm.n)
-        zj, oj = z[..., :-1, :], o[..., : arm.n, :]  # the joint axes z_0 … z_{n-1} and their origins
-        cols_a = np.where(revolute[:, None], np.cross(zj, ok(i)[..., None, :] - oj), zj)
-        cols_b = np.where(revolute[:, None], np.cross(zj, ok(i + 1)[..., None, :] - oj), zj)
-        Jx = ((1 - lam)[..., None, None] * cols_a * (j < i[..., None])[..., None]
-              + lam[..., None, None] * cols_b * (j < (i + 1)[..., None])[..., None])
+        # ∂x/∂q_j is the Jacobian column of joint j for the point x (z_j × (x − o_j), or z_j), for the joints
+        # that move the closest link: all j ≤ i for a revolute joint; for a prismatic one j < i, and λ z_i for j = i
+        z = np.moveaxis(frames[..., :-1, :3, 2], -1, 0)
+        oj = np.moveaxis(frames[..., :-1, :3, 3], -1, 0)
+        xj = np.moveaxis(x[..., None, :], -1, 0)
+        j, ii = np.arange(arm.n), i[..., None]
+        moved = np.where(arm.revolute, j <= ii, (j < ii) + lam[..., None] * (j == ii))
+        Jx = np.stack([np.where(arm.revolute, r, p) * moved for r, p in zip(
+            jacobian_column(True, z, xj, oj)[:3], jacobian_column(False, z, xj, oj)[:3], strict=True)], -2)
         u = (x[..., :dim] - c) / np.maximum(d, 1e-300)[..., None]
-        return np.einsum("...d,...jd->...j", u, Jx[..., :dim])
+        return np.einsum("...d,...dj->...j", u, Jx[..., :dim, :])
 
     return Objective("distance from the obstacle", value, gradient)

@@ -8,16 +8,13 @@ dynamics. Pinocchio (PyPI ``pin``) is not a dependency of the course: it is impo
 import numpy as np
 
 from . import dynamics
+from .arm import dh_matrix
 
 
 def _dh_constant(link):
-    """The constant part of A_i after the joint motion: Rz(ϑ₀) Tz(d₀) Tx(a) Rx(α) (4×4)."""
-    ct, st = np.cos(link.theta), np.sin(link.theta)
-    ca, sa = np.cos(link.alpha), np.sin(link.alpha)
-    return np.array([[ct, -st * ca, st * sa, link.a * ct],
-                     [st, ct * ca, -ct * sa, link.a * st],
-                     [0.0, sa, ca, link.d],
-                     [0.0, 0.0, 0.0, 1.0]])
+    """The constant part of A_i after the joint motion: Rz(ϑ₀) Tz(d₀) Tx(a) Rx(α) (4×4), by the one DH formula."""
+    return np.array(dh_matrix(link.a, link.d, np.cos(link.theta), np.sin(link.theta), np.cos(link.alpha),
+                              np.sin(link.alpha)), dtype=float)
 
 
 def pinocchio_model(arm, with_dynamics=None):
@@ -30,7 +27,7 @@ def pinocchio_model(arm, with_dynamics=None):
     """
     import pinocchio as pin
 
-    with_dynamics = ("dynamics" in (arm.spec or {})) if with_dynamics is None else with_dynamics
+    with_dynamics = (arm.file_table("dynamics") is not None) if with_dynamics is None else with_dynamics
     phys = dynamics.physical(arm) if with_dynamics else None
     model = pin.Model()
     if phys is not None:

@@ -189,13 +189,16 @@ def velocity_ellipse(robot, q, ax=None, task=None, scale=0.3, color="tab:purple"
     drawn to the edge of the figure). ``task`` picks the rows (default: planar_position for a planar arm,
     position otherwise); ``scale`` converts m/s per rad/s (or N per N m) into metres on the drawing.
     """
+    from . import statics  # the one force ellipsoid
+
     task = task or ("planar_position" if robot.planar else "position")
     J = differential.task_jacobian(robot.jacobian(q), task)
-    U, sigma = differential.velocity_ellipsoid(J)
     if force:
-        zero = sigma <= differential.RANK_TOL * max(sigma[0], 1.0)
-        sigma = np.where(zero, 10 * _reach(robot) / scale, 1.0 / np.where(zero, 1.0, sigma))  # ∞: off the figure
-    return ellipse(robot.fkine(q)[:3, 3], U, scale * sigma, ax=ax, color=color, label=label)
+        U, lengths = statics.force_ellipsoid(J)
+        lengths = np.where(np.isinf(lengths), 10 * _reach(robot) / scale, lengths)  # ∞: off the figure
+    else:
+        U, lengths = differential.velocity_ellipsoid(J)
+    return ellipse(robot.fkine(q)[:3, 3], U, scale * lengths, ax=ax, color=color, label=label)
 
 
 def _time_axes(ax, ylabel, title=None):

@@ -9,27 +9,27 @@ revolute joints get ϑ_i and prismatic joints d_i, so a notebook *derives* the s
     a_1*c_1 + a_2*c_12 + a_3*c_123
 """
 
+import math
 import re
 
 import numpy as np
 import sympy as sp
 from sympy.simplify.fu import TR10i
 
-from .robots import evaluate
-
-_NAME = re.compile(r"^([A-Za-z]+)(\d+)$")
-
-
-def _symbol_name(name):
-    """'a2' → 'a_2', so sympy prints the slides' a_2; other names unchanged."""
-    m = _NAME.match(name)
-    return f"{m.group(1)}_{m.group(2)}" if m else name
-
+from .arm import dh_matrix as dh_rows
+from .arm import jacobian_column
+from .robots import evaluate, symbol_name
 
 def parameter_symbols(arm):
     """Symbols of the robot file's parameters, keyed by the file's names: ``{'a2': a_2, ...}``."""
-    params = arm.spec["parameters"] if arm.spec else {}
-    return {name: sp.Symbol(_symbol_name(name), real=True) for name in params}
+    params = arm.parameters
+    return {name: sp.Symbol(symbol_name(name), real=True) for name in params}
+
+
+def parameter_values(arm):
+    """The robot file's parameters as a substitution {symbol: value}, e.g. ``{a_1: 0.5, ...}`` (``expr.subs(...)``)."""
+    symbols = parameter_symbols(arm)
+    return {symbols[k]: v for k, v in arm.parameters.items()}
 
 
 def joint_symbols(arm):
@@ -99,16 +99,12 @@ def skew(w):
 
 
 def dh_matrix(a, alpha, d, theta):
-    """A_i^{i-1} = Rot_z(ϑ) Trans_z(d) Trans_x(a) Rot_x(α), eq. (2.52), for sympy (or numeric) entries."""
-    ct, st, ca, sa = sp.cos(theta), sp.sin(theta), sp.cos(alpha), sp.sin(alpha)
-    return sp.Matrix([[ct, -st * ca, st * sa, a * ct],
-                      [st, ct * ca, -ct * sa, a * st],
-                      [0, sa, ca, d],
-                      [0, 0, 0, 1]])
+    """A_i^{i-1} = Rot_z(ϑ) Trans_z(d) Trans_x(a) Rot_x(α), eq. (2.52), as a sympy Matrix (:func:`robmod.arm.dh_matrix`)."""
+    return sp.Matrix(dh_rows(a, d, sp.cos(theta), sp.sin(theta), sp.cos(alpha), sp.sin(alpha)))
 
 
 def dh_matrices(arm):
-    """[A_1^0(q_1), …, A_n^{n-1}(q_n)] with the parameters as symbols, eq. (2.52)."""
+    """[A_1^0(q_1), …, A_n^{n-1}(q_n)] with the parameters as symbols, eq. (2.52) (:func:`robmod.arm.dh_matrix`)."""
     out = []
     for q, link, e in zip(joint_symbols(arm), arm.links, _entries(arm), strict=True):
         theta = e["theta"] + q if link.revolute else e["theta"]
@@ -138,36 +134,74 @@ def fkine(arm, base=True, tool=True):
     return simplify(T * _transform("tool", arm)) if tool else T
 
 
+def _columns(arm, frames, p_e):
+    """The columns of J from the frames 0 … n−1 and the end-effector position (:func:`robmod.arm.jacobian_column`)."""
+    return [sp.Matrix(jacobian_column(link.revolute, F[:3, 2], p_e, F[:3, 3]))
+            for link, F in zip(arm.links, frames, strict=False)]
+
+
 def jacobian(arm):
     """Geometric Jacobian J(q) in sympy, eq. (3.30): [z_{i-1} × (p_e − p_{i-1}); z_{i-1}] or [z_{i-1}; 0]."""
     T = frames(arm)
     p_e = simplify(T[-1] * _transform("tool", arm))[:3, 3]
-    cols = []
-    for link, F in zip(arm.links, T[:-1], strict=True):
-        z, p = F[:3, 2], F[:3, 3]
-        cols.append(z.cross(p_e - p).col_join(z) if link.revolute else z.col_join(sp.zeros(3, 1)))
-    return simplify(sp.Matrix.hstack(*cols))
+    return simplify(sp.Matrix.hstack(*_columns(arm, T[:-1], p_e)))
 
 
-def compile_kinematics(arm):
-    """Generated numeric code for one configuration: f(q) → (T_e 3×4, J 6×n) as arrays, from this arm's table.
+class CompiledKinematics:
+    """Generated code for one arm: ``f(q)`` → (T_e 3 × 4, J 6 × n) in microseconds, for the CLIK loop and sliders.
 
-    The DH chain is multiplied out in sympy once (with the arm's numeric parameters), common subexpressions
-    are shared and the result is compiled for scalars (``math``): a single call costs microseconds, which is
-    what a 4000-step CLIK behind a slider needs. Agrees with ``arm.fkine``/``arm.jacobian`` to round-off.
+    Made from the arm's own links, base and tool (the numbers of this arm object, not its robot file) through
+    the one DH formula (:func:`robmod.arm.dh_matrix`) and the one Jacobian column
+    (:func:`robmod.arm.jacobian_column`): the chain is multiplied out in sympy once, common subexpressions are
+    shared and the result is compiled for Python floats. An arm does not change, so this cannot go stale; get
+    it with ``arm.compiled()``. Agrees with ``arm.fkine`` and ``arm.jacobian`` to round-off (tested).
     """
-    params = parameter_symbols(arm)
-    values = {params[k]: v for k, v in (arm.spec["parameters"] if arm.spec else {}).items()}
-    T = fkine(arm).subs(values)
-    J = jacobian(arm).subs(values)
-    f = sp.lambdify([joint_symbols(arm)], list(T[:3, :]) + list(J), modules="math", cse=True)
-    n = arm.n
 
-    def kinematics(q):
-        out = np.array(f(q.tolist() if isinstance(q, np.ndarray) else list(q)), dtype=float)
-        return out[:12].reshape(3, 4), out[12:].reshape(6, n)
+    def __init__(self, arm):
+        q = sp.symbols(f"q0:{arm.n}", real=True)
+        lines = []
 
-    return kinematics
+        def bind(expr):
+            """A name for each non-trivial intermediate, so the code is a short tape of assignments."""
+            if expr.is_Atom or (expr.is_Mul and len(expr.args) == 2 and expr.args[0].is_Number
+                                and expr.args[1].is_Atom):
+                return expr
+            name = sp.Symbol(f"x{len(lines)}", real=True)
+            lines.append(f"    {name} = {sp.pycode(expr)}")
+            return name
+
+        F = sp.Matrix(arm.base.tolist()).applyfunc(_number)
+        frames = [F]
+        for qi, link, (a, d0, ca, sa) in zip(q, arm.links, _numbers(arm), strict=True):
+            theta = qi + _number(link.theta) if link.revolute else _number(link.theta)
+            d = d0 if link.revolute else d0 + qi
+            ct, st = bind(sp.cos(theta)), bind(sp.sin(theta))
+            F = (F * sp.Matrix(dh_rows(a, d, ct, st, ca, sa))).applyfunc(bind)
+            frames.append(F)
+        T = (F * sp.Matrix(arm.tool.tolist()).applyfunc(_number)).applyfunc(bind)
+        J = sp.Matrix.hstack(*_columns(arm, frames[:-1], T[:3, 3])).applyfunc(bind)
+        source = "\n".join([f"def kinematics({', '.join(map(str, q))}):", *lines,
+                            f"    return {sp.pycode(list(T[:3, :]))}, {sp.pycode(J.tolist())}"])
+        namespace = {"math": math}
+        exec(compile(source, f"<robmod generated kinematics of {arm.label}>", "exec"), namespace)  # noqa: S102
+        self.n, self.source, self.flat = arm.n, source, namespace["kinematics"]
+
+    def __call__(self, q):
+        """(T_e[:3] as a 3 × 4 array, J as a 6 × n array) at one configuration ``q`` (n,)."""
+        T, J = self.flat(*np.asarray(q, dtype=float).tolist())
+        return np.array(T).reshape(3, 4), np.array(J)
+
+
+def _number(x):
+    """A float as a sympy number, round-off removed (cos(π/2) = 6e-17 → 0, 0.9999999999999999 → 1)."""
+    x = float(x)
+    return sp.Integer(round(x)) if abs(x - round(x)) < 1e-14 else sp.Float(x)
+
+
+def _numbers(arm):
+    """a, d, cos α, sin α of every link as sympy numbers, round-off removed."""
+    return [tuple(_number(x) for x in (link.a, link.d, math.cos(link.alpha), math.sin(link.alpha)))
+            for link in arm.links]
 
 
 def _short(angle, joints):
@@ -236,13 +270,12 @@ def show(name, expr, names=None):
 def numeric(expr, arm, q):
     """Value of a symbolic expression at configuration ``q`` with the arm's parameter values (for checks)."""
     q = arm.check_q(q)
-    params = parameter_symbols(arm)
-    values = {params[k]: v for k, v in (arm.spec["parameters"] if arm.spec else {}).items()}
+    values = parameter_values(arm)
     values.update(dict(zip(joint_symbols(arm), q.tolist(), strict=True)))
     f = sp.lambdify([], sp.sympify(expr).subs(values), modules="numpy")
     return np.asarray(f(), dtype=float)
 
 
-__all__ = ["base", "compact", "compile_kinematics", "dh_matrices", "dh_matrix", "equal", "fkine", "frames",
-           "from_compact", "jacobian", "joint_symbols", "latex", "numeric", "parameter_symbols", "rotx", "roty", "rotz",
-           "show", "simplify", "skew", "tool"]
+__all__ = ["base", "CompiledKinematics", "compact", "dh_matrices", "dh_matrix", "equal", "fkine", "frames",
+           "from_compact", "jacobian", "joint_symbols", "latex", "numeric", "parameter_symbols", "parameter_values",
+           "rotx", "roty", "rotz", "show", "simplify", "skew", "tool"]

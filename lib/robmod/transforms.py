@@ -9,7 +9,7 @@ array([1., 1., 0.])
 
 import numpy as np
 
-from ._checks import matrices, rotations, vectors
+from ._checks import broadcast, matrices, rotations, vectors
 from .orientation import product
 
 
@@ -17,7 +17,7 @@ def homogeneous(R=None, p=None):
     """A = [[R, p], [0ᵀ, 1]], eq. (2.42); R defaults to I, p to 0; broadcasts ``(..., 3, 3)`` with ``(..., 3)``."""
     R = np.eye(3) if R is None else rotations(R)
     p = np.zeros(3) if p is None else vectors(p, 3, "p")
-    batch = np.broadcast_shapes(R.shape[:-2], p.shape[:-1])
+    batch = broadcast(("R", R[..., 0]), ("p", p))
     A = np.zeros(batch + (4, 4))
     A[..., :3, :3] = R
     A[..., :3, 3] = p
@@ -26,7 +26,7 @@ def homogeneous(R=None, p=None):
 
 
 def check(A, name="A"):
-    """``A`` as a float ``(..., 4, 4)`` homogeneous transformation; ValueError if it is not one."""
+    """``A`` as a finite float ``(..., 4, 4)`` homogeneous transformation; ValueError naming ``name`` if it is not one."""
     A = matrices(A, (4, 4), name)
     bottom = A[..., 3, :]
     if np.any(np.abs(bottom - [0.0, 0.0, 0.0, 1.0]) > 1e-9):
@@ -47,6 +47,7 @@ def apply(A, points):
     """p⁰ = R p¹ + o, eq. (2.40): transform points ``(..., 3)`` by A ``(..., 4, 4)`` (homogeneous p̃⁰ = A p̃¹)."""
     A = check(A)
     points = vectors(points, 3, "points")
+    broadcast(("A", A[..., 0]), ("points", points))
     return (A[..., :3, :3] @ points[..., None])[..., 0] + A[..., :3, 3]
 
 
