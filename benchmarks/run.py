@@ -25,6 +25,17 @@ def best(f, number, repeat=5):
     return min(timeit.repeat(f, number=number, repeat=repeat)) / number
 
 
+def side_by_side(ours, peer, repeat=5):
+    """Best times of two functions measured in alternation, so that a load on the machine hits both alike."""
+    a, b = [], []
+    for _ in range(repeat):
+        for f, out in ((ours, a), (peer, b)):
+            t0 = time.perf_counter()
+            f()
+            out.append(time.perf_counter() - t0)
+    return min(a), min(b)
+
+
 def import_time(statement):
     code = f"import time; t = time.perf_counter(); {statement}; print(time.perf_counter() - t)"
     return min(float(subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, check=True).stdout)
@@ -96,16 +107,18 @@ def clik_rows(pin):
     K = np.diag([500.0, 500.0, 100.0])
     ref, q0 = comparison_reference(), [PI, -PI / 2, -PI / 2]
     clik.simulate(arm, ref, q0, "inverse", "planar_pose", K, T=0.01)  # generate the code once
-    ours = best(lambda: clik.simulate(arm, ref, q0, "inverse", "planar_pose", K), 1, 5)
-    res = clik.simulate(arm, ref, q0, "inverse", "planar_pose", K)
+    def ours():
+        return clik.simulate(arm, ref, q0, "inverse", "planar_pose", K)
+
+    res = ours()
     final = res.q[-1] + res.qdot[-1] * 1e-3  # the plain loops below take one more Euler step after t = T
     others = {"plain numpy DH loop": numpy_kinematics(arm)}
     if pin is not None:
         others["Pinocchio-driven loop"] = pinocchio_kinematics(pin, arm)
     for name, kin in others.items():
         assert np.allclose(three_link_loop(kin, ref, q0, K), final, atol=1e-9), name  # the same algorithm
-        yield f"CLIK three-link comparison, 4000 steps / {name}", ours, best(
-            lambda kin=kin: three_link_loop(kin, ref, q0, K), 1, 3)
+        yield (f"CLIK three-link comparison, 4000 steps / {name}",
+               *side_by_side(ours, lambda kin=kin: three_link_loop(kin, ref, q0, K)))
     arm6 = robots.load("anthropomorphic_spherical_wrist")
     q6 = np.array([0.2, 0.5, -0.3, 0.4, 0.8, 0.1])
     p_d, phi_d = arm6.fkine(q6)[:3, 3], np.array([0.0, 0.8, 0.0])
@@ -116,14 +129,15 @@ def clik_rows(pin):
 
     run6()
     res6 = run6()
-    ours6, final6 = best(run6, 1, 3), res6.q[-1] + res6.qdot[-1] * 1e-3
+    final6 = res6.q[-1] + res6.qdot[-1] * 1e-3
     others6 = {"plain numpy DH loop": (numpy_kinematics(arm6), lambda Te: ori.rot_to_quat(Te[:3, :3]))}
     if pin is not None:
         others6["Pinocchio-driven loop"] = (pinocchio_kinematics(pin, arm6), pinocchio_quaternion(pin))
     for name, (kin, quat) in others6.items():
         assert np.allclose(quaternion_loop(kin, quat, p_d, Q_d, q6, 10.0 * np.eye(6)), final6, atol=1e-9), name
-        yield f"CLIK 6-DOF quaternion set-point, 4000 steps / {name}", ours6, best(
-            lambda kin=kin, quat=quat: quaternion_loop(kin, quat, p_d, Q_d, q6, 10.0 * np.eye(6)), 1, 3)
+        yield (f"CLIK 6-DOF quaternion set-point, 4000 steps / {name}",
+               *side_by_side(run6, lambda kin=kin, quat=quat: quaternion_loop(kin, quat, p_d, Q_d, q6, 10.0 * np.eye(6)),
+                             3))
 
 
 def rows(pin):

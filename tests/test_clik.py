@@ -217,12 +217,15 @@ def test_angle_axis_past_half_a_turn_reports_the_true_angle_and_warns():
     T0 = arm.fkine(q0)
     Rd = T0[:3, :3] @ ori.angle_axis_to_rot(2.0, np.array([1., 1, 0]) / np.sqrt(2))
     ref = traj.constant(np.r_[T0[:3, 3], ori.rot_to_euler_zyz(Rd)])
-    with pytest.warns(ConvergenceWarning, match="exceeds π/2.*'quaternion'"):
-        res = clik.simulate(arm, ref, q0, task="pose", K=50, T=3.0, orientation_error="angle_axis")
+    with pytest.warns(ConvergenceWarning, match="exceeds π/2.*'quaternion'"), \
+            pytest.raises(SingularityError, match=r"L⁻¹ of the angle/axis error does not exist.*ϑ = 3\.14.*'quaternion'"
+                          ) as stopped:
+        clik.simulate(arm, ref, q0, task="pose", K=50, T=3.0, orientation_error="angle_axis")
+    res = stopped.value.result  # the run up to there: its error is the true angle, about π, not r sin ϑ ≈ 0
     R_end = arm.fkine(res.q[-1])[:3, :3]
     true_angle = ori.rot_to_angle_axis(R_end @ Rd.T)[0]
-    assert np.isclose(res.orientation_error_norm[-1], true_angle, atol=1e-9)
-    assert np.isclose(res.orientation_error_norm[0], 2.0)
+    assert np.isclose(res.orientation_error_norm[-1], true_angle, atol=1e-9) and true_angle > 3.14
+    assert np.isclose(res.orientation_error_norm[0], 2.0) and np.linalg.norm(res.e[-1, 3:]) < 1e-6
     good = clik.simulate(arm, ref, q0, task="pose", K=50, T=3.0, orientation_error="quaternion")
     assert good.orientation_error_norm[-1] < 1e-6
 

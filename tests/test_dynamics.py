@@ -1,11 +1,15 @@
 """dynamics: B, C, g from the Lagrange formulation against the book, Newton–Euler, energy, the regressor."""
 
+import dataclasses
+from pathlib import Path
+
 import numpy as np
 import pytest
 from hypothesis import given, settings
 from hypothesis import strategies as st
 
 from robmod import dynamics, robots
+from robmod.errors import DivergenceError, SingularityError
 
 NAMES = ["pendulum", "two_link_planar", "three_link_planar"]
 MODELS = {name: dynamics.lagrange(robots.load(name)) for name in NAMES}
@@ -53,7 +57,7 @@ def test_regressor_times_parameters_is_tau(name):
     q, qd, qdd = states(model.n, 5)
     Y = model.regressor(q, qd, qdd)
     assert Y.shape == (20, model.n, 11 * model.n)
-    assert np.allclose(Y @ model.pi.ravel() + model.friction(qd), model.inverse(q, qd, qdd))
+    assert np.allclose(Y @ model.params.ravel() + model.friction(qd), model.inverse(q, qd, qdd))
 
 
 pairs = st.tuples(st.floats(-3, 3), st.floats(-3, 3)).map(np.array)
@@ -115,7 +119,7 @@ def test_forward_inverts_inverse():
 def test_with_parameters_changes_the_model_without_a_new_derivation():
     model = MODELS["two_link_planar"]
     heavier = model.with_parameters(ml2=60.0)
-    assert heavier.sym is model.sym
+    assert heavier.symbolic is model.symbolic
     assert heavier.B([0.0, 0.0])[1, 1] == pytest.approx(10 + 60 * 0.25 + 100)
     assert model.B([0.0, 0.0])[1, 1] == pytest.approx(122.5)
     assert model.with_parameters(kr2=50.0).B([0, 0])[1, 1] == pytest.approx(10 + 12.5 + 2500 * 0.01)
@@ -159,9 +163,9 @@ def test_derivation_in_the_books_symbols_is_the_closed_form():
     b11 = Il1 + ml1 * l1**2 + kr1**2 * Im1 + Il2 + ml2 * (a1**2 + l2**2 + 2 * a1 * l2 * c2) + Im2 + mm2 * a1**2
     b12 = Il2 + ml2 * (l2**2 + a1 * l2 * c2) + kr2 * Im2
     b22 = Il2 + ml2 * l2**2 + kr2**2 * Im2
-    assert symbolic.equal(model.in_physical_symbols(model.sym["B"]), sp.Matrix([[b11, b12], [b12, b22]]))
+    assert symbolic.equal(model.in_physical_symbols(model.symbolic.B), sp.Matrix([[b11, b12], [b12, b22]]))
     g_book = sp.Matrix([(ml1 * l1 + mm2 * a1 + ml2 * a1) * g * c1 + ml2 * l2 * g * c12, ml2 * l2 * g * c12])
-    assert symbolic.equal(model.in_physical_symbols(model.sym["g"]), g_book)
+    assert symbolic.equal(model.in_physical_symbols(model.symbolic.g), g_book)
 
 
 def test_gravity_is_a_parameter_too():
@@ -174,3 +178,152 @@ def test_a_six_joint_arm_is_refused_with_the_way_out():
         dynamics.lagrange(robots.load("puma560"))
     tau = dynamics.newton_euler(robots.load("puma560"), np.zeros(6), np.zeros(6), np.zeros(6))
     assert tau.shape == (6,) and tau[0] == pytest.approx(0.0, abs=1e-12)  # gravity does no work about the vertical
+
+
+def two_link_with(tmp_path, old, new):
+    """The two-link arm's robot file with one line changed."""
+    path = tmp_path / "two_link.toml"
+    source = Path(str(robots.path_of("two_link_planar"))).read_text(encoding="utf-8")
+    assert old in source
+    path.write_text(source.replace(old, new), encoding="utf-8")
+    return robots.load(str(path))
+
+
+@pytest.mark.parametrize("old, new, message", [
+    ("ml1 = 50.0", "ml1 = nan", "parameter 'ml1': must be a finite number; got nan"),
+    ("Im1 = 0.01", "Im1 = -1", "dynamics link 1: rotor_inertia must not be negative; got -1"),
+    ("Fv2 = 0.0", "Fv2 = -1.0", "dynamics link 2: viscous must not be negative; got -1"),
+    ("mm1 = 5.0", "mm1 = -5.0", "dynamics link 1: motor_mass must not be negative"),
+    ('viscous = "Fv1"', 'viscous = "Fv1"\ncoulomb = -2', "dynamics link 1: coulomb must not be negative"),
+    ('mass = "ml1"', 'mass = "ml1 * 1e200 * 1e200"', "dynamics link 1, mass: .* does not give a finite number"),
+    ('com = ["l1 - a1", 0, 0]', 'com = ["l1 - a1", 0]', r"dynamics link 1, com must have shape \(3,\)"),
+])
+def test_dynamics_data_no_body_has_is_refused(tmp_path, old, new, message):
+    """Item 6: nan gave nan in B, a negative rotor inertia an indefinite B, negative friction a rising energy."""
+    with pytest.raises(ValueError, match=message):
+        dynamics.lagrange(two_link_with(tmp_path, old, new))
+
+
+def test_dynamics_overrides_are_refused_too():
+    model = MODELS["two_link_planar"]
+    with pytest.raises(ValueError, match="parameter 'ml1' must be finite; got nan"):
+        model.with_parameters(ml1=np.nan)
+    with pytest.raises(ValueError, match="rotor_inertia must not be negative"):
+        model.with_parameters(Im1=-1.0)
+    with pytest.raises(ValueError, match="viscous must not be negative"):
+        model.with_parameters(Fv1=-1.0)
+
+
+def test_a_B_that_cannot_be_inverted_is_a_singularity_error_naming_q():
+    """Item 6: zero total inertia gave LinAlgError from forward."""
+    empty = MODELS["two_link_planar"].with_parameters(ml1=0, ml2=0, Il1=0, Il2=0, mm1=0, mm2=0, Im1=0, Im2=0)
+    with pytest.raises(SingularityError, match=r"B\(q\) cannot be inverted at q = \[0.1, 0.2\]"):
+        empty.forward([0.1, 0.2], [0.0, 0.0], [0.0, 0.0])
+    with pytest.raises(SingularityError, match=r"at q = \[0.3, 0.4\]: its eigenvalues are \[0.0, 0.0\]"):
+        empty.forward([[0.3, 0.4], [0.0, 0.0]], [0.0, 0.0], [0.0, 0.0])  # the first configuration where it is
+
+
+def test_a_stiff_run_is_reported_as_what_it_is():
+    """Issue 11: Fv = 1e6 was reported as 'qd must be finite'."""
+    stiff = MODELS["two_link_planar"].with_parameters(Fv1=1e6, Fv2=1e6)
+    with pytest.raises(ValueError, match=r"dt = 0.001 s is too long for the viscous friction \(stiff\).*euler dt < "
+                                         r"0.000213 s, rk4 dt < 0.000296 s; lower dt$"):
+        dynamics.integrate(stiff, [0.1, 0.2], [0.0, 0.0], T=0.01, dt=1e-3)
+    mild = MODELS["two_link_planar"].with_parameters(Fv1=1e4, Fv2=1e4)
+    with pytest.raises(ValueError, match="lower dt or use method='rk4'"):
+        dynamics.integrate(mild, [0.1, 0.2], [0.0, 0.0], T=0.23, dt=2.3e-2, method="euler")
+    sim = dynamics.integrate(stiff, [0.1, 0.2], [0.0, 0.0], T=0.01, dt=1e-4)  # a short enough step: it runs
+    assert np.all(np.isfinite(sim.qd)) and np.all(np.diff(sim.energy) <= 1e-9)
+
+
+def test_a_stopped_run_keeps_its_partial_result():
+    """Issue 11: a run that stops carries what it computed, up to the last good step, as err.result."""
+    model = MODELS["two_link_planar"]
+    push = lambda t, q, qd: np.array([0.0, 0.0]) if t < 0.05 else np.array([1e308, 1e308])  # noqa: E731
+    with pytest.raises(DivergenceError, match="the run stopped after t = 0.05 s: the state blew up") as err:
+        dynamics.integrate(model, [0.1, 0.2], [0.0, 0.0], T=1.0, dt=1e-3, tau=push, method="euler")
+    part = err.value.result
+    assert isinstance(part, dynamics.Simulation) and part.t[-1] == pytest.approx(0.05) and part.q.shape == (51, 2)
+    assert all(np.all(np.isfinite(getattr(part, k))) for k in ("q", "qd", "qdd", "tau", "kinetic", "potential"))
+    full = dynamics.integrate(model, [0.1, 0.2], [0.0, 0.0], T=0.05, dt=1e-3, method="euler")
+    assert np.allclose(part.q, full.q)
+
+
+def test_a_singular_B_on_the_way_stops_the_run_with_its_result():
+    empty = MODELS["two_link_planar"].with_parameters(ml1=0, ml2=0, Il1=0, Il2=0, mm1=0, mm2=0, Im1=0, Im2=0)
+    with pytest.raises(SingularityError, match=r"B\(q\) cannot be inverted"):
+        dynamics.integrate(empty, [0.1, 0.2], [0.0, 0.0], T=0.1, dt=1e-2)
+
+
+@pytest.mark.parametrize("kwargs, error, message", [
+    (dict(T=np.inf), ValueError, "the duration T must be finite"),
+    (dict(T=1.0, dt=0.3), ValueError, r"T = 1 must be a whole number of steps dt = 0.3"),
+    (dict(T=1e4, dt=1e-6), ValueError, "steps is more than one run takes"),
+    (dict(tau=[1.0, 2.0, 3.0]), ValueError, r"tau must have shape \(\.\.\., 2\); got shape \(3,\)"),
+    (dict(tau=lambda t, q, qd: np.array([1j, 0.0])), ValueError, r"tau\(t, q, q̇\) must be real"),
+    (dict(tau=lambda t, q, qd: np.zeros(3)), ValueError, r"tau\(t, q, q̇\) must have shape"),
+    (dict(method="rk45"), ValueError, "method must be one of 'euler', 'rk4'"),
+    (dict(he=[0.0, 1.0]), ValueError, r"he must have shape \(\.\.\., 6\)"),
+])
+def test_integrate_refuses_bad_arguments_by_name(kwargs, error, message):
+    with pytest.raises(error, match=message):
+        dynamics.integrate(MODELS["two_link_planar"], [0.1, 0.2], [0.0, 0.0], **{"T": 0.01, **kwargs})
+
+
+@pytest.mark.parametrize("call, error, message", [
+    (lambda m: m.B("q"), TypeError, "q must be"),
+    (lambda m: m.C([0.1, 0.2], [np.nan, 0.0]), ValueError, "qd must be finite"),
+    (lambda m: m.inverse(np.zeros((3, 2)), np.zeros((4, 2)), np.zeros(2)), ValueError, r"batch.*q \(3, 2\), qd \(4, 2\)"),
+    (lambda m: m.inverse([0.1, 0.2], [1e200, 0.0], [0.0, 0.0]), ValueError, r"not finite .*too large.*max \|qd\| = 1e\+200"),
+    (lambda m: m.forward([0.1, 0.2], [0.0, 0.0], [1j, 0.0]), ValueError, "tau must be real"),
+    (lambda m: m.contact([0.1, 0.2], [1.0, 2.0]), ValueError, r"he must have shape \(\.\.\., 6\)"),
+    (lambda m: m.kinetic_energy([0.1, 0.2, 0.3], [0.0, 0.0]), ValueError, "q must have 2 joint values"),
+    (lambda m: m.in_physical_symbols("B"), TypeError, "expr must be a sympy expression"),
+    (lambda m: dynamics.integrate("model", [0.0], [0.0]), TypeError, "model must be a dynamics.Model"),
+    (lambda m: dynamics.lagrange(None), TypeError, "arm must be a SerialArm"),
+    (lambda m: dynamics.newton_euler(m.arm, [0.1, 0.2], [0.0, 0.0], [0.0, np.inf]), ValueError, "qdd must be finite"),
+    (lambda m: dynamics.newton_euler(m.arm, [0.1, 0.2], [0.0, 0.0], [0.0, 0.0], phys="data"), TypeError,
+     "phys must be the numeric Physical data"),
+    (lambda m: dynamics.dynamic_parameters(None), TypeError, "phys must be the Physical data"),
+])
+def test_model_methods_refuse_bad_input_by_name(call, error, message):
+    with pytest.raises(error, match=message):
+        call(MODELS["two_link_planar"])
+
+
+def test_one_parser_of_the_dynamics_table():
+    """Issue 12: physical and physical_symbols parsed [dynamics] twice; one parser now gives both."""
+    import sympy as sp
+
+    from robmod import symbolic
+
+    for name in NAMES:
+        arm = MODELS[name].arm
+        numeric, symbols = dynamics.physical(arm), dynamics.physical_symbols(arm)
+        values = symbolic.parameter_values(arm)
+        for field in dataclasses.fields(dynamics.Physical):
+            exact = np.vectorize(lambda e: float(sp.sympify(e).subs(values).evalf()))(getattr(symbols, field.name))
+            assert np.allclose(exact, getattr(numeric, field.name)), (name, field.name)
+
+
+def test_the_derivation_and_the_parameters_are_public():
+    """Issue 12: ``model.sym`` (a dict read 16 times by notebook 08) is ``model.symbolic``, a documented Derivation;
+    ``model.pi`` (π the parameter vector, not 3.14…) is ``model.params``."""
+    model = MODELS["two_link_planar"]
+    assert isinstance(model.symbolic, dynamics.Derivation)
+    assert {f.name for f in dataclasses.fields(dynamics.Derivation)} == {"q", "qd", "qdd", "P", "kr", "geometry", "B",
+                                                                          "C", "g", "U", "Y"}
+    assert model.symbolic.B.shape == (2, 2) and model.params.shape == (2, 11)
+    assert np.array_equal(model.params, dynamics.dynamic_parameters(model.phys))
+    assert model.sym["B"] is model.symbolic.B and model.pi is model.params  # the old names, until notebook 08 switches
+
+
+def test_the_partial_jacobians_come_from_the_one_column_rule(monkeypatch):
+    """Issue 12: _derive spelled the Jacobian column out again; it now calls arm.jacobian_column."""
+    from robmod import arm as arm_module
+
+    calls = []
+    original = arm_module.jacobian_column
+    monkeypatch.setattr(dynamics, "jacobian_column", lambda *a: calls.append(a[0]) or original(*a))
+    model = dynamics.lagrange(robots.load("pendulum"))
+    assert calls == [True] and np.isclose(model.B([0.3])[0, 0], MODELS["pendulum"].B([0.3])[0, 0])

@@ -180,3 +180,61 @@ def test_degenerate_arms_and_targets_are_refused():
         ik.anthropomorphic(ARMS["anthropomorphic"], [np.nan, 0.1, 0.2])
     with pytest.raises(ValueError, match="must be finite"):
         ARMS["two_link_planar"].fkine([np.nan, 0.0])
+
+
+SPHERICAL_KINDS = tuple(robots.read("spherical")["singularities"])  # ('shoulder', 'retracted')
+
+
+@pytest.mark.parametrize("q", [[0.3, 0.0, 0.7], [-1.2, np.pi, 0.5], [0.3, 0.5, 0.0], [2.0, 0.0, 0.0], [0.3, 1e-9, 0.9]])
+def test_spherical_warns_at_the_singularities_its_robot_file_names(q):
+    """Item 7: ik.spherical was the one closed form that never warned, at either singularity of its file."""
+    arm = ARMS["spherical"]
+    kinds = dk.singularities(arm, np.array(q))
+    assert kinds and set(kinds) <= set(SPHERICAL_KINDS)
+    with pytest.warns(KinematicSingularityWarning) as record:
+        sols = ik.spherical(arm, arm.fkine(q)[:3, 3])
+    expected = "retracted" if "retracted" in kinds else "shoulder"
+    assert any(f"({expected} singularity)" in str(w.message) for w in record)
+    assert np.allclose(arm.fkine(sols.q)[:, :3, 3], arm.fkine(q)[:3, 3], atol=1e-9)
+
+
+@given(configurations(ARMS["spherical"]))
+def test_spherical_is_silent_away_from_its_singularities(q):
+    arm = ARMS["spherical"]
+    if np.abs(np.sin(q[1])) < 1e-3:
+        return
+    with warnings.catch_warnings():
+        warnings.simplefilter("error", KinematicSingularityWarning)
+        ik.spherical(arm, arm.fkine(q)[:3, 3])
+
+
+def test_scara_refuses_a_nan_phi():
+    """Item 8: phi was not checked, so phi = nan gave nan in q4."""
+    arm, p = ARMS["scara"], ARMS["scara"].fkine([0.3, 0.4, 0.1, 0.2])[:3, 3]
+    for phi, error, message in [(np.nan, ValueError, "phi must be finite; got nan"),
+                                (None, TypeError, "phi must be a real number"), ([0.1, 0.2], ValueError, "phi must")]:
+        with pytest.raises(error, match=message):
+            ik.scara(arm, p, phi)
+
+
+@pytest.mark.parametrize("call, error, message", [
+    (lambda: ik.two_link_planar(ARMS["two_link_planar"], "far"), TypeError, "p must be a point"),
+    (lambda: ik.two_link_planar(ARMS["two_link_planar"], [1.0, np.inf]), ValueError, "p must be finite"),
+    (lambda: ik.two_link_planar(ARMS["two_link_planar"], [1.0 + 1j, 0.0]), ValueError, "p must be real"),
+    (lambda: ik.three_link_planar(ARMS["three_link_planar"], [[0.5, 0.5, 0.0]] * 2), ValueError,
+     r"must be one point of shape \(3,\)"),
+    (lambda: ik.anthropomorphic(ARMS["anthropomorphic"], None), TypeError, "p must be"),
+    (lambda: ik.anthropomorphic("anthropomorphic", [0.5, 0.3, 0.4]), TypeError, "arm must be a SerialArm"),
+    (lambda: ik.spherical(ARMS["spherical"], [0.3, 0.2, np.nan]), ValueError, "p must be finite"),
+    (lambda: ik.spherical_wrist(ARMS["spherical_wrist"], np.stack([np.eye(3)] * 2)), ValueError,
+     r"R must be one rotation matrix of shape \(3, 3\)"),
+    (lambda: ik.anthropomorphic_spherical_wrist(ARMS["anthropomorphic_spherical_wrist"], np.full((4, 4), np.nan)),
+     ValueError, "T must be finite"),
+    (lambda: ik.two_link_planar(ARMS["two_link_planar"], [1.0, 1.0], limits="yes"), TypeError,
+     "limits must be True or False"),
+    (lambda: ik.equivalent(ARMS["two_link_planar"], [0.0, 0.0], [0.0], ), ValueError, "q2 must have 2 joint values"),
+    (lambda: ik.within_limits(ARMS["two_link_planar"], np.zeros((2, 2))), TypeError, "sols must be the Solutions"),
+])
+def test_every_solver_refuses_bad_targets_by_name(call, error, message):
+    with pytest.raises(error, match=message):
+        call()

@@ -287,3 +287,85 @@ def test_random_rotations_are_rotations_and_seeded():
     assert R.shape == (200, 3, 3) and ori.is_rotation(R).all()
     assert np.allclose(R, ori.random_rotations(200, seed=3)) and not np.allclose(R, ori.random_rotations(200, seed=4))
     assert abs(np.mean(R[:, 2, 2])) < 0.15  # uniform over SO(3): E[r33] = 0
+
+
+# Issue 11: no silent wrong answers.
+
+@pytest.mark.parametrize("fn", [ori.rotx, ori.roty, ori.rotz, ori.wrap])
+def test_rotx_of_none_is_refused(fn):
+    """Item 8: rotx(None) returned nan (np.asarray(None, float) is nan); now every non-number is refused by name."""
+    for bad, error in [(None, TypeError), ("0.3", TypeError), ([0.1, None], TypeError), (True, TypeError),
+                       (np.nan, ValueError), (np.inf, ValueError), (0.3 + 0.1j, ValueError)]:
+        with pytest.raises(error, match="angle"):
+            fn(bad)
+
+
+@given(axes())
+def test_the_warning_at_pi_promises_what_the_axis_has(r):
+    """Item 8: at ϑ = π the warning says the axis's largest-magnitude component is positive; it was so only half of
+    the time (the sign came from the round-off of the vanishing skew part)."""
+    with pytest.warns(RepresentationSingularityWarning, match="largest-magnitude component is positive") as record:
+        theta, axis = ori.rot_to_angle_axis(ori.angle_axis_to_rot(np.pi, r))
+    if all("ϑ = π" in str(w.message) for w in record):
+        assert axis[np.argmax(np.abs(axis))] > 0
+        assert np.allclose(axis, r) or np.allclose(axis, -r)
+        assert np.allclose(ori.angle_axis_to_rot(theta, axis), ori.angle_axis_to_rot(np.pi, r), atol=1e-12)
+
+
+def test_unit_axis_message_reports_the_offending_norm():
+    """Item 8: the message gave the norm of the first axis of a stack, even when that one was unit."""
+    with pytest.raises(ValueError, match=r"got norm 1.41421 at index \(1,\), the first of 2 that are not unit"):
+        ori.angle_axis_to_rot(0.3, [[1.0, 0, 0], [1.0, 1, 0], [2.0, 0, 0]])
+    with pytest.raises(ValueError, match=r"got norm 2 at index \(2,\)$"):
+        ori.angle_axis_to_quat(0.3, [[1.0, 0, 0], [0, 1.0, 0], [2.0, 0, 0]])
+    with pytest.raises(ValueError, match=r"Q must be a unit quaternion .*; got norm 0$"):
+        ori.quat_to_rot([0.0, 0, 0, 0])
+
+
+@pytest.mark.filterwarnings("ignore::robmod.errors.RepresentationSingularityWarning")
+def test_assume_valid_is_the_same_conversion_without_checks():
+    """Issue 12: one function per conversion, ``assume_valid=True`` skipping the checks (and the warning)."""
+    R = np.concatenate([ori.random_rotations(20, seed=5), [np.eye(3), ori.rotx(np.pi)]])
+    for fn in (ori.rot_to_euler_zyz, ori.rot_to_rpy, ori.rot_to_quat):
+        assert np.array_equal(fn(R, assume_valid=True), fn(R))
+    assert all(np.array_equal(a, b) for a, b in zip(ori.rot_to_angle_axis(R, assume_valid=True),
+                                                     ori.rot_to_angle_axis(R), strict=True))
+    with warnings.catch_warnings():
+        warnings.simplefilter("error")
+        ori.rot_to_euler_zyz(np.eye(3), assume_valid=True)
+    assert np.array_equal(ori.zyz_unchecked(R)[0], ori.rot_to_euler_zyz(R))  # the old names, until clik.py switches
+    assert np.array_equal(ori.quat_unchecked(R), ori.rot_to_quat(R))
+    assert ori.SINGULAR_TOL == ori.REPRESENTATION_TOL
+
+
+@pytest.mark.parametrize("call, error, message", [
+    (lambda: ori.rot_to_euler_zyz(np.eye(3) + 0j), ValueError, "R must be real; got a complex array"),
+    (lambda: ori.rot_to_quat("I"), TypeError, "R must be an array of shape"),
+    (lambda: ori.rot_to_rpy([[1, 0, 0], [0, 1], [0, 0, 1]]), ValueError, "R must be .*ragged"),
+    (lambda: ori.euler_zyz_to_rot(["a", "b", "c"]), TypeError, "phi must be an array of shape .*strings"),
+    (lambda: ori.quat_mul([1.0, 0, 0, 0], [[1.0, 0, 0, 0]] * 2 + [[0, 1.0, 0, 0]]), None, None),
+    (lambda: ori.quat_mul(np.tile([1.0, 0, 0, 0], (2, 1)), np.tile([1.0, 0, 0, 0], (3, 1))), ValueError,
+     r"batch.*Q1 \(2, 4\), Q2 \(3, 4\)"),
+    (lambda: ori.angle_axis_to_rot([0.1, 0.2], [[1.0, 0, 0]] * 3), ValueError, "theta .*r"),
+    (lambda: ori.angle_axis_to_rot(np.nan, [1.0, 0, 0]), ValueError, "theta must be finite"),
+    (lambda: ori.skew([1.0, np.inf, 0]), ValueError, "w must be finite"),
+    (lambda: ori.unskew(np.full((3, 3), np.nan)), ValueError, "S must be finite"),
+    (lambda: ori.random_rotations(10**9), ValueError, "size asks for 1e.09 samples"),
+    (lambda: ori.random_rotations(3, seed="a"), TypeError, "seed must be an int"),
+    (lambda: ori.product([]), ValueError, "mats must hold at least one matrix"),
+    (lambda: ori.product([np.eye(3), np.eye(4)]), ValueError, r"mats\[1\] must be 3 × 3"),
+    (lambda: ori.is_rotation(None), TypeError, "R must be"),
+    (lambda: ori.rot_to_euler_zyz(np.eye(3), branch=None), TypeError, "branch must be one of"),
+])
+def test_conversions_refuse_bad_input_by_name(call, error, message):
+    """Items 5 and 8, and the raw numpy messages: each bad input is refused with the argument's name."""
+    if error is None:
+        assert call().shape == (3, 4)  # a quaternion broadcast against a stack: fine
+        return
+    with pytest.raises(error, match=message):
+        call()
+
+
+def test_is_rotation_answers_for_anything_real():
+    assert not ori.is_rotation(np.full((3, 3), np.inf)) and not ori.is_rotation(np.full((3, 3), np.nan))
+    assert ori.is_rotation(np.stack([np.eye(3), np.full((3, 3), np.nan)])).tolist() == [True, False]

@@ -1,6 +1,7 @@
 """robots: the catalogue of robot files, parameter overrides, and clear errors for bad files."""
 
 import math
+import time
 
 import numpy as np
 import pytest
@@ -115,3 +116,82 @@ def test_malformed_files_name_the_file_and_the_field(tmp_path, edit, message):
 def test_missing_file():
     with pytest.raises(ValueError, match="does not exist"):
         robots.load("/nonexistent/arm.toml")
+
+
+HUGE = ["9**9**9", "10**10**10", "2**10000", "+".join(["1"] * 10_000), "(" * 150 + "1" + ")" * 150,
+        "-" * 150 + "1", "a1" + "*a1" * 40, "1e200*1e200", "(-8)**0.5", "sqrt(-1)", "1/0", "2**0.5**-80"]
+
+
+@pytest.mark.parametrize("expr", HUGE)
+def test_the_evaluator_is_bounded(expr):
+    """Issue 11: 9**9**9 did not return in 20 s, 2**10000 raised OverflowError, a 10⁴-term sum RecursionError."""
+    start = time.perf_counter()
+    with pytest.raises(ValueError):
+        robots.evaluate(expr, {"a1": 1.0, "pi": math.pi, "sqrt": math.sqrt})
+    assert time.perf_counter() - start < 0.5
+
+
+@pytest.mark.parametrize("expr", HUGE[:4])
+@pytest.mark.parametrize("place, where", [
+    (lambda t, e: t.replace('a = "a1"', f'a = "{e}"'), r"my_arm.toml: link 1, field 'a': "),
+    (lambda t, e: t + f'qlim = [0, "{e}"]\n', r"my_arm.toml: link 1, field 'qlim': "),
+    (lambda t, e: t.replace("[parameters]", f'[singularities]\nelbow = "{e}"\n[parameters]'),
+     r"my_arm.toml: singularities.elbow: "),
+    (lambda t, e: t + f'[tool]\np = [0, 0, "{e}"]\n', r"my_arm.toml: tool.p: "),
+])
+def test_a_huge_expression_in_a_file_names_the_file_and_the_field(tmp_path, expr, place, where):
+    start = time.perf_counter()
+    with pytest.raises(ValueError, match=where):
+        robots.load(str(write(tmp_path, place(GOOD, expr))))
+    assert time.perf_counter() - start < 1.0
+
+
+def test_non_utf8_bytes_name_the_file(tmp_path):
+    """Issue 11: a bare UnicodeDecodeError came out."""
+    path = tmp_path / "latin.toml"
+    path.write_bytes(GOOD.replace("a test", "caf\xe9").encode("latin-1"))
+    with pytest.raises(ValueError, match=r"latin.toml: not UTF-8 text \(byte 0xe9 at offset \d+\)"):
+        robots.load(str(path))
+
+
+@pytest.mark.parametrize("depth", [600, 100_000])
+def test_deeply_nested_toml_names_the_file(tmp_path, depth):
+    """Issue 11: a deeply nested TOML raised RecursionError."""
+    start = time.perf_counter()
+    with pytest.raises(ValueError, match="my_arm.toml: "):
+        robots.load(str(write(tmp_path, GOOD + "qlim = " + "[" * depth + "]" * depth + "\n")))
+    assert time.perf_counter() - start < 1.0
+
+
+def test_a_huge_file_is_refused(tmp_path):
+    with pytest.raises(ValueError, match="my_arm.toml: .* bytes is too large for a robot file"):
+        robots.load(str(write(tmp_path, GOOD + "#" * robots.MAX_FILE_BYTES + "\n")))
+
+
+@pytest.mark.parametrize("value, message", [("nan", "parameter 'a1': must be a finite number; got nan"),
+                                            ("inf", "parameter 'a1': must be a finite number; got inf"),
+                                            ("-inf", "parameter 'a1': must be a finite number; got -inf")])
+def test_a_non_finite_parameter_is_refused(tmp_path, value, message):
+    with pytest.raises(ValueError, match=f"my_arm.toml: {message}"):
+        robots.load(str(write(tmp_path, GOOD.replace("a1 = 1.0", f"a1 = {value}"))))
+    with pytest.raises(ValueError, match="parameter 'a1' must be finite; got nan"):
+        robots.load("three_link_planar", a1=float("nan"))
+
+
+@pytest.mark.parametrize("call, error, message", [
+    (lambda: robots.load(None), TypeError, "name must be a robot's name"),
+    (lambda: robots.read(3), TypeError, "name must be a robot's name"),
+    (lambda: robots.evaluate("a1", None), TypeError, "names must be a dict"),
+    (lambda: robots.parameters("spec", {}), TypeError, "spec must be a robot file"),
+    (lambda: robots.link_rows({}), TypeError, "spec must be a robot file"),
+    (lambda: robots.parameters(robots.read("three_link_planar"), None), TypeError, "overrides must be a dict"),
+    (lambda: robots.load("three_link_planar", a1=1j), ValueError, "parameter 'a1' must be a number"),
+])
+def test_bad_arguments_are_refused_by_name(call, error, message):
+    with pytest.raises(error, match=message):
+        call()
+
+
+def test_first_joint_is_checked(tmp_path):
+    with pytest.raises(ValueError, match="my_arm.toml: field 'first_joint' must be the number of the first joint"):
+        robots.load(str(write(tmp_path, 'first_joint = "one"\n' + GOOD)))

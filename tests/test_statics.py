@@ -53,3 +53,40 @@ def test_force_ellipsoid_is_the_dual_of_the_velocity_ellipsoid():
     Uf, sf = statics.force_ellipsoid(J)
     assert np.allclose(Uf, Uv) and np.allclose(sf * sv, 1.0)
     assert np.isinf(statics.force_ellipsoid(TWO.jacobian([0.3, 0.0])[:2])[1][-1])
+
+
+@pytest.mark.parametrize("J, gamma, error, message", [
+    (np.eye(2), [np.nan, 1.0], ValueError, "γ must be finite"),
+    (np.array([[np.nan, 0.0], [0.0, 1.0]]), [1.0, 1.0], ValueError, "J must be finite"),
+    (np.eye(2), [1.0 + 1j, 1.0], ValueError, "γ must be real"),
+    (np.eye(2) * 1j, [1.0, 1.0], ValueError, "J must be real"),
+    (np.eye(2), "up", TypeError, "γ must be"),
+    (None, [1.0, 1.0], TypeError, "J must be"),
+    (np.eye(2)[None].repeat(3, 0), np.ones((2, 2)), ValueError, r"batch.*J \(3, 2\), γ \(2, 2\)"),
+])
+def test_nan_is_refused_by_joint_torques(J, gamma, error, message):
+    """Item 8: a nan in γ (or J) passed through to τ; complex values lost their imaginary part."""
+    with pytest.raises(error, match=message):
+        statics.joint_torques(J, gamma)
+
+
+@pytest.mark.parametrize("fn", [statics.unbalanced_forces, statics.force_ellipsoid])
+def test_an_inf_jacobian_is_refused_before_the_svd(fn):
+    """An inf in an SVD can hang LAPACK for good (3 × 6 here does); the check comes first."""
+    J = np.ones((3, 6))
+    J[0, 1] = np.inf
+    with pytest.raises(ValueError, match="J must be finite"):
+        fn(J)
+
+
+def test_plot_draws_the_one_force_ellipsoid(monkeypatch):
+    """Issue 12: the force ellipsoid was computed twice (statics and plot); plot now draws statics'."""
+    from robmod import plot
+
+    calls = []
+    original = statics.force_ellipsoid
+    monkeypatch.setattr(statics, "force_ellipsoid", lambda J: calls.append(J) or original(J))
+    plot.velocity_ellipse(TWO, [0.3, 0.9], force=True)
+    plot.velocity_ellipse(TWO, [0.3, 0.0], force=True)  # a singular direction: drawn to the edge
+    plot.velocity_ellipse(TWO, [0.3, 0.9])
+    assert len(calls) == 2

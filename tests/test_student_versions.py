@@ -1,32 +1,68 @@
-"""Student versions are generated from the instructor notebooks (nbgrader's ClearSolutions) and still run.
+"""Student versions come from ``nbgrader generate_assignment`` in a course that robmod.grading sets up: solutions
+cleared, nbgrader metadata kept, and every checker cell of a blank version says "not answered yet" in one line.
 
-Under ``--nbval-lax`` only errors count; the exercise cells are tagged ``raises-exception`` because the student
-has not written the solution yet.
+A chapter is judged once its exercises carry nbgrader metadata (issue 10 moves them to the contract of
+robmod.exercises); until then its tests skip and say so.
 """
 
-import json
-import subprocess
-import sys
 from pathlib import Path
 
-from robmod import exercises
+import pytest
+
+nbformat = pytest.importorskip("nbformat")
+pytest.importorskip("nbgrader", reason="nbgrader is an instructor's tool: pip install -r requirements-instructor.txt")
+
+from fixtures.notebooks import checker_cells, errors, execute, shown  # noqa: E402
+
+from robmod import grading  # noqa: E402
 
 ROOT = Path(__file__).resolve().parents[1]
+CHAPTERS = sorted((ROOT / "notebooks").glob("*.ipynb"))
+FIXTURE = Path(__file__).parent / "fixtures" / "exercises_demo.ipynb"
 
 
-def test_student_versions_have_no_solutions_and_run(tmp_path):
-    written = exercises.student_versions(tmp_path)
-    assert len(written) == len(list((ROOT / "notebooks").glob("*.ipynb")))
-    with_exercises = 0
-    for path in written:
-        text = path.read_text(encoding="utf-8")
-        assert "### BEGIN SOLUTION" not in text and "### END SOLUTION" not in text
-        nb = json.loads(text)
-        assert all(not c.get("outputs") for c in nb["cells"] if c["cell_type"] == "code")
-        with_exercises += "raise NotImplementedError" in text
-    assert with_exercises == sum("### BEGIN SOLUTION" in p.read_text(encoding="utf-8")
-                                 for p in (ROOT / "notebooks").glob("*.ipynb"))
-    run = subprocess.run([sys.executable, "-m", "pytest", "-q", "-p", "no:cacheprovider", "-o", "addopts=",
-                          "--nbval-lax", "--nbval-current-env", "--nbval-cell-timeout=600", *map(str, written)],
-                         capture_output=True, text=True, cwd=tmp_path)
-    assert run.returncode == 0, run.stdout[-3000:]
+def _graded(path):
+    """True once a notebook's cells carry nbgrader metadata."""
+    return any("nbgrader" in c.metadata for c in nbformat.read(path, as_version=4).cells)
+
+
+def _require_graded(path):
+    if not _graded(path):
+        pytest.skip(f"{path.name} has no nbgrader exercise cells yet (issue 10: its exercises move to the cell "
+                    "contract of robmod.exercises; robmod.grading.mark gives them the metadata)")
+
+
+@pytest.fixture(scope="module")
+def student_dir(tmp_path_factory):
+    """The student version of every chapter that has nbgrader exercise cells (and of the fixture), generated once."""
+    out = tmp_path_factory.mktemp("student")
+    grading.student_versions(out, [p for p in CHAPTERS if _graded(p)] + [FIXTURE])
+    return out
+
+
+def test_the_route_writes_student_versions_that_keep_the_metadata(student_dir):
+    source, student = (nbformat.read(p, as_version=4) for p in (FIXTURE, student_dir / FIXTURE.name))
+    ids = lambda nb: [(c.metadata.nbgrader["grade_id"], c.metadata.nbgrader.get("points")) for c in nb.cells  # noqa: E731
+                      if "nbgrader" in c.metadata]
+    assert ids(student) == ids(source)
+    assert "BEGIN SOLUTION" not in nbformat.writes(student)
+    assert all(not c.outputs for c in student.cells if c.cell_type == "code")
+
+
+@pytest.mark.parametrize("path", CHAPTERS, ids=[p.stem for p in CHAPTERS])
+def test_chapter_follows_the_exercise_contract(path):
+    _require_graded(path)
+    pairs = grading.check_contract(nbformat.read(path, as_version=4), path.name)
+    assert len(pairs) >= 6, f"{path.name}: {len(pairs)} exercises; the course asks for at least 6 per chapter"
+
+
+@pytest.mark.parametrize("path", CHAPTERS, ids=[p.stem for p in CHAPTERS])
+def test_blank_student_version_says_not_answered_in_every_checker_cell(path, student_dir):
+    _require_graded(path)
+    nb = execute(nbformat.read(student_dir / path.name, as_version=4))
+    for cell in checker_cells(nb):
+        text = shown(cell)
+        assert text.count("\n") == 1 and text.startswith("not answered yet: "), f"{path.name}: {text!r}"
+        assert "Traceback" not in text and "NameError" not in text
+    graded = {c.metadata.nbgrader["grade_id"] for c in checker_cells(nb)}
+    assert errors(nb) == dict.fromkeys(graded, "NotAnswered"), f"{path.name}: cells that raised: {errors(nb)}"

@@ -155,11 +155,11 @@ def test_after_an_edit_of_the_base_the_fast_clik_uses_the_new_arm():
 
 
 def test_parameters_that_collide_as_symbols_or_shadow_pi_are_refused(tmp_path):
-    """Issue 12: a1 and a_1 both became the symbol a_1 (the fast CLIK then ended at the wrong point); `pi` replaced π."""
+    """Issue 12: a1 and a_1 both became the symbol a_1 (the fast CLIK ended at the wrong point); `pi` replaced π."""
     text = (Path(robots.path_of("two_link_planar"))).read_text(encoding="utf-8")
     clash = tmp_path / "clash.toml"
     clash.write_text(text.replace("[parameters]", "[parameters]\na_1 = 0.3"), encoding="utf-8")
-    with pytest.raises(ValueError, match="'a1' and 'a_1' would be the same symbol a_1"):
+    with pytest.raises(ValueError, match="'a_1' and 'a1' would be the same symbol a_1"):
         robots.load(str(clash))
     shadow = tmp_path / "shadow.toml"
     shadow.write_text(text.replace("[parameters]", "[parameters]\npi = 3.0"), encoding="utf-8")

@@ -97,3 +97,59 @@ def test_constant_and_components():
 def test_a_segment_needs_a_nonzero_length_law():
     with pytest.raises(ValueError, match="L ≠ 0.*traj.constant"):
         traj.segment([0.0, 0.0], [1.0, 0.0], traj.sinusoidal(L=0.0, T=1.0))
+
+
+@pytest.mark.parametrize("law", LAWS)
+@pytest.mark.parametrize("L, T, error, message", [
+    (1.0, np.inf, ValueError, "the duration T must be finite; got inf"),
+    (np.nan, 1.0, ValueError, "the length L must be finite; got nan"),
+    ("one", 1.0, TypeError, "the length L must be a real number; got str"),
+    (1.0, 1j, ValueError, "the duration T must be real"),
+    (1.0, -2.0, ValueError, "the duration T must be positive"),
+    (1.0, [1.0, 2.0], ValueError, r"the duration T must be a positive number \(one value\)"),
+    (1e300, 1e-200, ValueError, "L/T² must be a representable acceleration"),
+])
+def test_T_inf_and_other_bad_laws_are_refused(law, L, T, error, message):
+    """Issue 11: ``T = inf`` raised OverflowError, a string L a raw numpy message; each now names the argument."""
+    with pytest.raises(error, match=message):
+        law(L, T)
+
+
+def test_timing_laws_refuse_a_nan_time():
+    with pytest.raises(ValueError, match="t must be finite"):
+        traj.cubic(1.0, 1.0).s(np.array([0.0, np.nan]))
+
+
+@pytest.mark.parametrize("x, message", [
+    (lambda t: np.stack([t, 1j * t], -1), r"Reference.x\(t\) must be real; got a complex array"),
+    (lambda t: np.where(t > 0.4, np.nan, t), r"Reference.x\(t\) must be finite; it is \[nan\] at t = 0.5 \(step 1\)"),
+    (lambda t: [1.0, 2.0] if t < 0.5 else [1.0], r"Reference.x\(t\) must be .*ragged"),
+    (lambda t: np.zeros(np.shape(t) + (3, 3)), r"Reference.x\(t\) must give a vector"),
+    (lambda t: "x", r"Reference.x\(t\) must be real values"),
+])
+def test_a_reference_giving_the_wrong_shape_or_complex_is_refused(x, message):
+    """Issue 11: complex values lost their imaginary part, nan went on to the CLIK loop, ragged ones crashed raw."""
+    ref = traj.Reference(x=x, xdot=lambda t: np.zeros(np.shape(t) + (1,)))
+    with pytest.raises((ValueError, TypeError), match=message):
+        ref.sample(np.linspace(0, 1, 3))
+
+
+@pytest.mark.parametrize("call, error, message", [
+    (lambda: traj.Reference(x=3, xdot=np.cos), TypeError, "Reference.x must be a function of t"),
+    (lambda: traj.constant([[0.1, 0.2]]), ValueError, r"x must be a vector of shape \(m,\)"),
+    (lambda: traj.constant([0.1, np.nan]), ValueError, "x must be finite"),
+    (lambda: traj.segment([0.0, 0.0], [1.0, 0.0], "sinusoidal"), TypeError, "timing must be a Timing law"),
+    (lambda: traj.segment([0.0, 0.0], [1.0, 0.0, 0.0], traj.cubic()), ValueError, "same dimension"),
+    (lambda: traj.circle([0, 0, 0], 1.0, traj.cubic(), normal=[0, 0, 0]), ValueError, "normal must be one non-zero"),
+    (lambda: traj.circle([0, 0, 0], 0.0, traj.cubic()), ValueError, "radius must be positive"),
+    (lambda: traj.circle([0, 0, 0], 1.0, traj.cubic(), start=[0, 0, 2]), ValueError, "parallel to the normal"),
+    (lambda: traj.rotation_about_axis(np.eye(3), [0, 0, 0], traj.cubic()), ValueError, "axis must be one non-zero"),
+    (lambda: traj.trapezoidal(1.0, 1.0, vmax="fast"), TypeError, "vmax must be a real number"),
+    (lambda: traj.stack(), ValueError, "at least one Reference"),
+    (lambda: traj.stack(traj.constant([1.0]), [1.0]), TypeError, r"refs\[1\] must be a Reference"),
+    (lambda: traj.constant([1.0, 2.0]).components(5), ValueError, "index must be one or more component numbers"),
+    (lambda: traj.constant([1.0]).sample(np.zeros((2, 2))), ValueError, r"t must be a time grid of shape \(N,\)"),
+])
+def test_paths_refuse_bad_input_by_name(call, error, message):
+    with pytest.raises(error, match=message):
+        call()

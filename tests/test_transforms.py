@@ -53,3 +53,26 @@ def test_bad_input():
         tf.apply(np.eye(4), [1.0, 2.0])
     with pytest.raises(ValueError, match="at least one"):
         tf.compose()
+
+
+def test_a_nan_in_the_translation_is_refused():
+    """Issue 11: only the rotation part was checked, so a nan translation passed through inverse and apply."""
+    A = tf.homogeneous(ori.rotz(0.3), [1.0, 0.0, 0.0])
+    A[1, 3] = np.nan
+    for fn in (tf.inverse, tf.check, lambda A: tf.apply(A, [0.0, 0.0, 0.0])):
+        with pytest.raises(ValueError, match=r"A must be finite; it contains inf or nan \(first at index \(1, 3\)"):
+            fn(A)
+    with pytest.raises(ValueError, match="p must be finite"):
+        tf.homogeneous(np.eye(3), [np.inf, 0.0, 0.0])
+
+
+@pytest.mark.parametrize("call, error, message", [
+    (lambda: tf.homogeneous(ori.rotz(np.zeros(2)), np.zeros((3, 3))), ValueError, r"R \(2, 3\), p \(3, 3\)"),
+    (lambda: tf.apply(np.eye(4), "origin"), TypeError, "points must be an array"),
+    (lambda: tf.apply(np.tile(np.eye(4), (2, 1, 1)), np.zeros((3, 3))), ValueError, "A .*points"),
+    (lambda: tf.inverse(np.eye(4) + 1j), ValueError, "A must be real"),
+    (lambda: tf.compose(np.eye(4), None), TypeError, "A2 must be"),
+])
+def test_bad_input_is_refused_by_name(call, error, message):
+    with pytest.raises(error, match=message):
+        call()

@@ -29,8 +29,8 @@ def _check_numpy(version):
 
 _check_numpy(_numpy_version)
 
-_SUBMODULES = ("arm", "clik", "differential", "dynamics", "errors", "exercises", "ik", "objectives", "orientation",
-               "peers", "plot", "robots", "statics", "symbolic", "trajectory", "transforms", "widgets")
+_SUBMODULES = ("arm", "clik", "differential", "dynamics", "errors", "exercises", "grading", "ik", "objectives",
+               "orientation", "peers", "plot", "robots", "statics", "symbolic", "trajectory", "transforms", "widgets")
 __all__ = list(_SUBMODULES)
 
 

@@ -17,12 +17,15 @@ _PACKAGE = str(Path(__file__).resolve().parent)
 ROTATION_TOL = 1e-6
 #: The most samples (configurations, rotations, time steps) one call produces: beyond, a ValueError says so.
 MAX_SAMPLES = 10**6
+#: The largest entry of a matrix that is decomposed (SVD) or squared (J Jᵀ) without overflowing.
+MAX_MAGNITUDE = 1e150
 
 
 def describe(x):
     """What came, in a few words for a message: ``array of shape (2, 3) and dtype int64``, ``str 'abc'``."""
     if isinstance(x, np.ndarray):
-        return f"an array of shape {x.shape} and dtype {x.dtype}"
+        kind = {"U": "strings", "S": "bytes", "b": "booleans", "c": "complex numbers"}.get(x.dtype.kind)
+        return f"an array of {kind} of shape {x.shape}" if kind else f"an array of shape {x.shape} and dtype {x.dtype}"
     return f"{type(x).__name__} {x!r:.60}"
 
 
@@ -51,8 +54,10 @@ def real_array(x, name, expected="an array of real numbers"):
         raise TypeError(f"{name} must be {expected}; got {describe(x)}")
     try:
         arr = np.asarray(x)
-    except Exception as exc:  # ragged lists, objects whose __array__ raises, ints too large for numpy
-        raise ValueError(f"{name} must be {expected}; converting it failed ({type(exc).__name__}: {exc})") from None
+    except Exception as exc:  # ragged lists, objects whose __array__ raises
+        what = ("a nested sequence whose rows differ in length (ragged)" if "inhomogeneous" in str(exc)
+                else f"{type(x).__name__}, whose conversion to an array failed ({type(exc).__name__}: {exc})")
+        raise ValueError(f"{name} must be {expected}; got {what}") from None
     kind = arr.dtype.kind
     if kind == "c":
         raise ValueError(f"{name} must be real; got a complex array (dtype {arr.dtype}): complex numbers are refused, "
@@ -68,13 +73,15 @@ def finite(arr, name):
     """``arr`` itself when every entry is finite; a ValueError naming the first inf or nan otherwise."""
     ok = np.isfinite(arr)
     if not np.all(ok):
-        i = np.unravel_index(np.argmin(ok), np.shape(arr)) if np.ndim(arr) else ()
-        where = f" (first at index {tuple(int(k) for k in i)}: {np.asarray(arr)[i]})" if np.ndim(arr) else f": {arr}"
-        raise ValueError(f"{name} must be finite; it contains inf or nan{where}")
+        if not np.ndim(arr):
+            raise ValueError(f"{name} must be finite; got {arr}")
+        i = np.unravel_index(np.argmin(ok), np.shape(arr))
+        raise ValueError(f"{name} must be finite; it contains inf or nan (first at index {tuple(int(k) for k in i)}: "
+                         f"{arr[i]})")
     return arr
 
 
-def numbers(x, name, expected="real numbers (an array of any shape)"):
+def numbers(x, name, expected="a real number or an array of real numbers"):
     """``x`` as a finite float array of any shape (angles, times): :func:`real_array`, then :func:`finite`."""
     return finite(real_array(x, name, expected), name)
 
@@ -106,11 +113,14 @@ def samples(size, name="size", limit=MAX_SAMPLES):
 def vectors(x, size, name, what=None):
     """``x`` as a finite float array whose last axis has length ``size``; ValueError naming the shape otherwise.
 
-    ``what`` replaces the message about a wrong shape (e.g. one that names the arm's joint count).
+    ``what`` replaces the message about a wrong shape (e.g. one that names the arm's joint count); a ``{shape}``
+    in it is filled with the shape that came (so the caller need not compute ``np.shape(x)``, which raises for
+    ragged input).
     """
     arr = real_array(x, name, f"an array of shape (..., {size})")
     if arr.ndim == 0 or arr.shape[-1] != size:
-        raise ValueError(what or f"{name} must have shape (..., {size}); got shape {arr.shape}")
+        raise ValueError(what.replace("{shape}", str(arr.shape)) if what else
+                         f"{name} must have shape (..., {size}); got shape {arr.shape}")
     return finite(arr, name)
 
 
@@ -122,6 +132,14 @@ def matrices(x, shape, name):
     if len(tail) != len(shape) or any(s is not None and s != t for s, t in zip(shape, tail, strict=True)):
         raise ValueError(f"{name} must have shape (..., {dims}); got shape {arr.shape}")
     return finite(arr, name)
+
+
+def magnitude(arr, name, limit=MAX_MAGNITUDE):
+    """``arr`` when its entries are below ``limit`` in size; a ValueError otherwise (an SVD or J Jᵀ would overflow)."""
+    big = float(np.max(np.abs(arr), initial=0.0))
+    if big > limit:
+        raise ValueError(f"{name} has an entry of size {big:.3g}, too large to compute with (at most {limit:g})")
+    return arr
 
 
 def broadcast(*named, core=1):

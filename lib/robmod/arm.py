@@ -15,6 +15,7 @@ import math
 from dataclasses import dataclass
 
 import numpy as np
+from numpy.typing import ArrayLike
 
 from . import transforms
 from ._checks import rotations, vectors
@@ -182,7 +183,7 @@ class SerialArm:
         """Joint limits as an ``(n, 2)`` array, nan where the robot file gives none."""
         return np.array([link.qlim if link.qlim is not None else (np.nan, np.nan) for link in self.links])
 
-    def joint_ranges(self):
+    def joint_ranges(self) -> np.ndarray:
         """``(n, 2)`` range of every joint: its qlim, else [−π, π] (revolute) or [0, 1] m (prismatic)."""
         lim = self.qlim
         missing = np.isnan(lim[:, 0])
@@ -195,8 +196,8 @@ class SerialArm:
         return bool(np.all(self.revolute) and all(abs(math.sin(link.alpha)) < 1e-14 for link in self.links)
                     and np.allclose(self.base[:3, 2], [0.0, 0.0, 1.0]))
 
-    def reach(self):
-        """An upper bound on ‖p_e − o_0‖ over :meth:`joint_ranges` [m]: Σ (|a_i| + |d_i|) + the prismatic strokes + tool."""
+    def reach(self) -> float:
+        """An upper bound on ‖p_e − o_0‖ within :meth:`joint_ranges` [m]: Σ (|a_i| + |d_i|), prismatic strokes, tool."""
         def make():
             stroke = np.abs(self.joint_ranges()).max(axis=1)
             lengths = [abs(link.a) + (abs(link.d) if link.revolute else abs(link.d) + s)
@@ -209,7 +210,7 @@ class SerialArm:
             self._cache[key] = make()
         return self._cache[key]
 
-    def check_q(self, q, name="q"):
+    def check_q(self, q: ArrayLike, name: str = "q") -> np.ndarray:
         """``q`` as a float array ``(..., n)``; ValueError naming n and the shape that came otherwise."""
         return vectors(q, self.n, name, f"{name} must have {self.n} joint values in its last axis for {self.label}; "
                                         f"got shape {np.shape(q)}")
@@ -219,17 +220,17 @@ class SerialArm:
         """A short name for messages: the robot's name, or 'this n-joint arm'."""
         return self.name or f"this {self.n}-joint arm"
 
-    def with_base(self, base):
+    def with_base(self, base: ArrayLike) -> "SerialArm":
         """The same arm on another base T_0^b (4 × 4); this arm is unchanged."""
         spec = None if self.spec is None else {k: v for k, v in self.spec.items() if k != "base"}
         return SerialArm(self.links, base, self.tool, self.name, self.title, self.source, self.first_joint, spec)
 
-    def with_tool(self, tool):
+    def with_tool(self, tool: ArrayLike) -> "SerialArm":
         """The same arm with another tool T_e^n (4 × 4); this arm is unchanged."""
         spec = None if self.spec is None else {k: v for k, v in self.spec.items() if k != "tool"}
         return SerialArm(self.links, self.base, tool, self.name, self.title, self.source, self.first_joint, spec)
 
-    def with_parameters(self, **params):
+    def with_parameters(self, **params: float) -> "SerialArm":
         """The arm of the same robot file with named parameters changed, e.g. ``arm.with_parameters(a3=0.3)``."""
         if self.spec is None or "path" not in self.spec:
             raise ValueError(f"{self.label} was not loaded from a robot file, so it has no named parameters; "
@@ -246,7 +247,7 @@ class SerialArm:
             self._cache["compiled"] = symbolic.CompiledKinematics(self)
         return self._cache["compiled"]
 
-    def dh_matrices(self, q):
+    def dh_matrices(self, q: ArrayLike) -> np.ndarray:
         """A_i^{i-1}(q_i) for every link, eq. (2.52): ``(..., n)`` → ``(..., n, 4, 4)``."""
         q = self.check_q(q)
         a, d0, ca, sa = self._constant("dh", lambda: (
@@ -261,7 +262,7 @@ class SerialArm:
                 A[..., i, j] = entry
         return A
 
-    def fkine_all(self, q):
+    def fkine_all(self, q: ArrayLike) -> np.ndarray:
         """Frames 0 … n in the base frame, T_i^b = T_0^b A_1^0 … A_i^{i-1}: ``(..., n)`` → ``(..., n+1, 4, 4)``."""
         A = self.dh_matrices(q)
         frames = np.empty(A.shape[:-3] + (self.n + 1, 4, 4))
@@ -270,7 +271,7 @@ class SerialArm:
             frames[..., i + 1, :, :] = frames[..., i, :, :] @ A[..., i, :, :]
         return frames
 
-    def fkine(self, q):
+    def fkine(self, q: ArrayLike) -> np.ndarray:
         """End-effector pose T_e^b(q) = T_0^b T_n^0(q) T_e^n, eq. (2.50): ``(..., n)`` → ``(..., 4, 4)``.
 
         Parameters
@@ -290,7 +291,7 @@ class SerialArm:
         """
         return self.fkine_all(q)[..., -1, :, :] @ self.tool
 
-    def jacobian(self, q, frame="base"):
+    def jacobian(self, q: ArrayLike, frame: str | ArrayLike = "base") -> np.ndarray:
         """Geometric Jacobian J(q), eq. (3.30): ``(..., n)`` → ``(..., 6, n)``, rows [ṗ_e; ω_e].
 
         Column i is :func:`jacobian_column` of joint i. ``frame="base"`` expresses it in the base frame;
@@ -335,7 +336,7 @@ class SerialArm:
         Rt = np.swapaxes(R_u, -1, -2)
         return np.concatenate([Rt @ J[..., :3, :], Rt @ J[..., 3:, :]], axis=-2)
 
-    def points(self, q):
+    def points(self, q: ArrayLike) -> np.ndarray:
         """Origins of frames 0 … n and the end-effector, for drawing the arm: ``(..., n+2, 3)``."""
         frames = self.fkine_all(q)
         tip = (frames[..., -1, :, :] @ self.tool)[..., None, :3, 3]

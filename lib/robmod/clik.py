@@ -34,6 +34,7 @@ import warnings
 from dataclasses import dataclass, field
 
 import numpy as np
+from numpy.typing import ArrayLike
 
 from . import differential as dk
 from . import orientation as ori
@@ -88,7 +89,7 @@ def _quaternion(M, v):
     return Q[1:].tolist()
 
 
-def angle_axis_error(R_e, R_d):
+def angle_axis_error(R_e: ArrayLike, R_d: ArrayLike) -> tuple[np.ndarray, np.ndarray]:
     """The angle/axis orientation error e_O = ½ (n_e × n_d + s_e × s_d + a_e × a_d) = r sin ϑ and L, eq. (3.85)–(3.87).
 
     Parameters
@@ -114,7 +115,7 @@ def angle_axis_error(R_e, R_d):
     return np.array(e), np.array(L)
 
 
-def quaternion_error(R_e, R_d):
+def quaternion_error(R_e: ArrayLike, R_d: ArrayLike) -> np.ndarray:
     """The unit-quaternion orientation error e_O = η_e ε_d − η_d ε_e − S(ε_d) ε_e, eq. (3.91), with Q_dᵀQ_e ≥ 0.
 
     Parameters
@@ -183,21 +184,24 @@ def _solve(G, b):
             (A * b[0] + (f * i - c * j) * b[1] + (c * g - f * e) * b[2]) / det,
             (B * b[0] + (a * j - f * h) * b[1] + (f * d - a * g) * b[2]) / det,
             (C * b[0] + (c * h - a * i) * b[1] + (a * e - c * d) * b[2]) / det]
-    else:  # numpy's LU; the bound from ‖G⁻¹‖_F instead: σ_min ≥ 1/‖G⁻¹‖_F
-        Ga = np.array(G)
+    else:  # numpy's LU, and the bound from ‖G⁻¹‖_F instead: σ_min ≥ 1/‖G⁻¹‖_F
         try:
-            Ginv = np.linalg.inv(Ga)
+            Ginv = np.linalg.inv(G)
         except np.linalg.LinAlgError:
             return None, 0.0
-        F, F_inv = math.hypot(*Ga.ravel().tolist()), math.hypot(*Ginv.ravel().tolist())
-        if F_inv * max(F, 1.0) * dk.NEAR_SINGULAR_TOL <= 1.0:
-            return (Ginv @ b).tolist(), 1.0
-        det, x = 0.0, (Ginv @ b).tolist()
+        x = _matvec(Ginv.tolist(), b)
+        F, F_inv = math.hypot(*[math.hypot(*row) for row in G]), float(np.sqrt(np.sum(Ginv * Ginv)))
+        return x, (1.0 if F_inv * max(F, 1.0) * dk.NEAR_SINGULAR_TOL <= 1.0 else _ratio(G))
     F = math.hypot(*[math.hypot(*row) for row in G])
     if det and abs(det) >= dk.NEAR_SINGULAR_TOL * F ** (n - 1) * max(F, 1.0):
         return x, 1.0
+    return x, _ratio(G)
+
+
+def _ratio(G):
+    """σ_min / max(σ_max, 1) of G, from its singular values."""
     s = np.linalg.svd(np.array(G), compute_uv=False)
-    return x, float(s[-1] / max(s[0], 1.0))
+    return float(s[-1] / max(s[0], 1.0))
 
 
 # --- the task space, and one run's data --------------------------------------------------------------------------
@@ -380,15 +384,20 @@ class _Run:
         else:
             e_o, L = _quaternion(M, v), None
         e = e_p + e_o
-        Ke = _matvec(self.K, e) if feedback else [0.0] * 6
+        if not feedback:
+            Ke = [0.0] * 6
+        elif self.K_diagonal is not None:
+            Ke = [g * b for g, b in zip(self.K_diagonal, e, strict=True)]
+        else:
+            Ke = _matvec(self.K, e)
         w_o = self.w_d[k]
         if L is None:
             u_o = [w + c for w, c in zip(w_o, Ke[3:], strict=True)]
-        else:  # ω = L⁻¹(Lᵀ ω_d + K_O e_O), eq. (3.88)
-            u_o = _solve(L, [a + c for a, c in zip(_tmatvec(L, w_o), Ke[3:], strict=True)])[0]
-            if u_o is None:
-                raise SingularityError(f"L is singular at q = {np.round(self.q, 4).tolist()}: the angle/axis error is "
-                                       "at a half turn; use orientation_error='quaternion'")
+        else:  # ω = L⁻¹(Lᵀ ω_d + K_O e_O), eq. (3.88); L has the eigenvalue cos ϑ along r: singular at ϑ = π/2
+            u_o = self.inverse(k, L, [a + c for a, c in zip(_tmatvec(L, w_o), Ke[3:], strict=True)],
+                               "L⁻¹ of the angle/axis error", f"the orientation error is ϑ = {angle:.4f} rad, and L "
+                               "loses rank at ϑ = π/2 (its eigenvalue cos ϑ along r) and at ϑ = π (½(1 + cos ϑ) "
+                               "across r): use orientation_error='quaternion'")
         u = [self.xdot_d[k][i] + Ke[i] for i in range(3)] + u_o
         return p + list(xd[3:]), e, J, u, angle
 
@@ -400,11 +409,11 @@ class _Run:
             return [a + g * b for a, g, b in zip(self.xdot_d[k], self.K_diagonal, e, strict=True)]
         return [a + b for a, b in zip(self.xdot_d[k], _matvec(self.K, e), strict=True)]
 
-    def inverse(self, k, G, b, what):
+    def inverse(self, k, G, b, what, remedy=None):
         """G⁻¹ b under the one singularity policy (:func:`robmod.differential.conditioning`)."""
         x, ratio = _solve(G, b)
         if ratio < dk.NEAR_SINGULAR_TOL:
-            dk.conditioning(ratio, what, self._where(k))
+            dk.conditioning(ratio, what, self._where(k), *([remedy] if remedy else []))
         return x
 
     def _where(self, k):
@@ -517,7 +526,8 @@ def _kinematics(arm, fast):
         compiled = arm.compiled()
     except ImportError as exc:
         raise ImportError(f"clik.simulate(fast=True) generates the arm's kinematics code with sympy, which failed to "
-                          f"import ({exc}): install sympy, or pass fast=False (the numpy DH chain, ~10× slower)") from None
+                          f"import ({exc}): install sympy, or pass fast=False (the numpy DH chain, ~10× slower)"
+                          ) from None
     return compiled.flat
 
 
@@ -579,8 +589,9 @@ def _check_step(run, k, qd):
                           "the path asks for more than the arm can do")
 
 
-def simulate(arm, ref, q0, scheme="inverse", task=None, K=None, T=4.0, dt=1e-3, secondary=None, k0=0.0,
-             orientation_error="euler_zyz", KD=None, damping=0.1, fast=True):
+def simulate(arm, ref, q0: ArrayLike, scheme: str = "inverse", task: str | None = None, K: ArrayLike | None = None,
+             T: float = 4.0, dt: float = 1e-3, secondary=None, k0: float = 0.0, orientation_error: str = "euler_zyz",
+             KD: ArrayLike | None = None, damping: float = 0.1, fast: bool = True) -> "Result":
     """Run a CLIK scheme (book 3.7) from q0 along the reference ``ref`` for 0 ≤ t ≤ T.
 
     Parameters
@@ -636,10 +647,11 @@ def simulate(arm, ref, q0, scheme="inverse", task=None, K=None, T=4.0, dt=1e-3, 
                 run.q = q
                 JA0 = run.measure(0, *run.pose(q), False)[2]
                 qdot = run.inverse(0, JA0, run.xdot_d[0], "J_A⁻¹")
+            kin, measure = run.kin, run.measure
             for k in range(N + 1):
                 run.q = q
-                Tf, J = run.pose(q)
-                x, e, JA, u, angle = run.measure(k, Tf, J, feedback)
+                Tf, J = kin(*q)
+                x, e, JA, u, angle = measure(k, Tf, J, feedback)
                 qdot, qddot = step(run, k, q, qdot, JA, e, u)
                 _check_step(run, k, qdot)
                 Q.append(q)

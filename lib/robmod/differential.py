@@ -14,6 +14,7 @@ import math
 import warnings
 
 import numpy as np
+from numpy.typing import ArrayLike
 
 from . import orientation as ori
 from ._checks import choice, real_array, vectors, warn
@@ -47,20 +48,20 @@ def jacobian_matrix(J, name="J"):
     return arr
 
 
-def conditioning(ratio, what, where=""):
+def conditioning(ratio, what, where="", remedy="use the damped least-squares inverse (scheme='dls', dk.dls) to pass "
+                                             "through a singularity"):
     """The one singularity policy: SingularityError where σ_min/σ_max ≤ RANK_TOL, a warning below NEAR_SINGULAR_TOL.
 
-    ``ratio`` is σ_min / max(σ_max, 1) (or an estimate within a factor n of it, as the CLIK loop computes);
-    ``what`` names the inverse ("J⁻¹", "J_A†") and ``where`` the configuration, for the messages.
+    ``ratio`` is σ_min / max(σ_max, 1) of the matrix inverted (exact, or a lower bound as the CLIK loop computes);
+    ``what`` names the inverse ("J⁻¹", "J_A†"), ``where`` the configuration and ``remedy`` the way out.
     """
     ratio = float(np.min(ratio))
     if not ratio > RANK_TOL:
-        raise SingularityError(f"{what} does not exist{where}: the Jacobian is singular (σ_min/σ_max ≈ {ratio:.2g} "
-                               f"≤ {RANK_TOL:g}); use the damped least-squares inverse (scheme='dls', dk.dls) to pass "
-                               "through a singularity")
+        raise SingularityError(f"{what} does not exist{where}: the matrix is singular (σ_min/σ_max ≈ {ratio:.2g} "
+                               f"≤ {RANK_TOL:g}); {remedy}")
     if ratio < NEAR_SINGULAR_TOL:
         warn(f"{what} is close to a singularity{where} (σ_min/σ_max ≈ {ratio:.2g}): its entries, and the joint "
-             "velocities, are huge; consider the damped least-squares inverse", KinematicSingularityWarning)
+             f"velocities, are huge; {remedy}", KinematicSingularityWarning)
 
 
 def task_jacobian(J, task):
@@ -142,7 +143,7 @@ def analytical_jacobian(arm, q, representation="euler_zyz", branch="positive", w
     return np.linalg.solve(T_A(phi, representation), arm.jacobian(q))
 
 
-def singular_values(J):
+def singular_values(J: ArrayLike) -> np.ndarray:
     """Singular values σ₁ ≥ … ≥ σ_min(m,n) of J, batched."""
     return np.linalg.svd(jacobian_matrix(J), compute_uv=False)
 
@@ -152,7 +153,7 @@ def _relative(s):
     return s / np.maximum(s[..., :1], 1.0)
 
 
-def rank(J, tol=RANK_TOL):
+def rank(J: ArrayLike, tol: float = RANK_TOL) -> np.ndarray:
     """ϱ(J): the number of singular values above ``tol`` × σ₁ (absolute ``tol`` when σ₁ < 1), batched."""
     return np.sum(_relative(singular_values(J)) > tol, axis=-1)
 
@@ -164,33 +165,59 @@ def _one(J):
     return J
 
 
-def range_space(J, tol=RANK_TOL):
+def range_space(J: ArrayLike, tol: float = RANK_TOL) -> np.ndarray:
     """An orthonormal basis of R(J) as columns, shape (m, ϱ); dim R(J) = ϱ(J) (Sec. 3.4)."""
     U, s, _ = np.linalg.svd(_one(J))
     return U[:, : int(np.sum(_relative(s) > tol))]
 
 
-def null_space(J, tol=RANK_TOL):
+def null_space(J: ArrayLike, tol: float = RANK_TOL) -> np.ndarray:
     """An orthonormal basis of N(J) as columns, shape (n, n − ϱ); dim R(J) + dim N(J) = n (Sec. 3.4)."""
     _, s, Vt = np.linalg.svd(_one(J))
     return Vt[int(np.sum(_relative(s) > tol)):].T
 
 
-def manipulability(J):
-    """w = √det(J Jᵀ), eq. (3.56): the product of the singular values (m ≤ n; 0 when m > n); 0 at a singularity."""
+def manipulability(J: ArrayLike) -> np.ndarray:
+    """Manipulability w = √det(J Jᵀ), eq. (3.56): the product of the singular values; 0 at a singularity.
+
+    Parameters
+    ----------
+    J : array_like, shape (..., m, n)
+
+    Returns
+    -------
+    ndarray, shape (...)
+        w ≥ 0 (0 when m > n: such a task cannot be followed in every direction).
+    """
     J = jacobian_matrix(J)
     w = np.prod(singular_values(J), axis=-1)
     return w if J.shape[-2] <= J.shape[-1] else np.zeros_like(w)
 
 
-def velocity_ellipsoid(J):
+def velocity_ellipsoid(J: ArrayLike) -> tuple[np.ndarray, np.ndarray]:
     """Axes of the manipulability ellipsoid vᵀ(J Jᵀ)⁻¹v = 1 (Sec. 3.9): directions U (columns) and lengths σ."""
     U, s, _ = np.linalg.svd(jacobian_matrix(J))
     return U[..., :, : s.shape[-1]], s
 
 
-def inverse(J):
-    """J⁻¹ of a square Jacobian, eq. (3.47); SingularityError at a singularity, a warning near one (:func:`conditioning`)."""
+def inverse(J: ArrayLike) -> np.ndarray:
+    """J⁻¹ of a square Jacobian, eq. (3.47), from the SVD.
+
+    Parameters
+    ----------
+    J : array_like, shape (..., n, n)
+
+    Returns
+    -------
+    ndarray, shape (..., n, n)
+
+    Raises
+    ------
+    SingularityError
+        At a singularity (σ_min/max(σ_max, 1) ≤ RANK_TOL); near one a KinematicSingularityWarning.
+    ValueError
+        For a J that is not square, or not a finite real matrix.
+    """
     J = jacobian_matrix(J)
     if J.shape[-1] != J.shape[-2]:
         raise ValueError(f"inverse needs a square Jacobian; got shape {J.shape} (use pinv for m < n)")
@@ -199,11 +226,35 @@ def inverse(J):
     return np.swapaxes(Vt, -1, -2) @ (np.swapaxes(U, -1, -2) / s[..., :, None])
 
 
-def pinv(J):
+def pinv(J: ArrayLike) -> np.ndarray:
     """Right pseudo-inverse J† = Jᵀ(J Jᵀ)⁻¹, eq. (3.52), for m ≤ n and full row rank; batched.
 
-    Computed from the SVD J = U Σ Vᵀ as V Σ⁻¹ Uᵀ (never through J Jᵀ, which squares the condition number);
-    SingularityError where σ_min/σ_max ≤ RANK_TOL, a warning below NEAR_SINGULAR_TOL (:func:`conditioning`).
+    Computed from the SVD J = U Σ Vᵀ as V Σ⁻¹ Uᵀ (never through J Jᵀ, which squares the condition number).
+
+    Parameters
+    ----------
+    J : array_like, shape (..., m, n), m ≤ n
+        A (task) Jacobian.
+
+    Returns
+    -------
+    ndarray, shape (..., n, m)
+        J† with J J† = I: the joint velocity of least norm for a task velocity.
+
+    Raises
+    ------
+    SingularityError
+        Where σ_min/max(σ_max, 1) ≤ RANK_TOL (J has lost rank); below NEAR_SINGULAR_TOL a
+        KinematicSingularityWarning says the entries are huge (:func:`conditioning`).
+    ValueError
+        For m > n, or a J that is not a finite real matrix.
+
+    Examples
+    --------
+    >>> pinv([[1.0, 0.0, 0.0], [0.0, 2.0, 0.0]])
+    array([[1. , 0. ],
+           [0. , 0.5],
+           [0. , 0. ]])
     """
     J = jacobian_matrix(J)
     if J.shape[-2] > J.shape[-1]:
@@ -213,10 +264,26 @@ def pinv(J):
     return np.swapaxes(Vt, -1, -2) @ (np.swapaxes(U, -1, -2) / s[..., :, None])
 
 
-def dls(J, k):
+def dls(J: ArrayLike, k: ArrayLike) -> np.ndarray:
     """Damped least-squares inverse J* = Jᵀ(J Jᵀ + k² I)⁻¹, eq. (3.59): defined at every configuration.
 
     Computed from the SVD as V diag(σ/(σ² + k²)) Uᵀ, so it is exact even where J is singular.
+
+    Parameters
+    ----------
+    J : array_like, shape (..., m, n)
+        A (task) Jacobian.
+    k : float or array_like, shape (...)
+        The damping factor, k > 0 (in the units of J's singular values).
+
+    Returns
+    -------
+    ndarray, shape (..., n, m)
+
+    Raises
+    ------
+    ValueError
+        For k ≤ 0, or a J that is not a finite real matrix.
     """
     J = jacobian_matrix(J)
     k = real_array(k, "k", "a positive damping factor")
@@ -227,7 +294,7 @@ def dls(J, k):
     return np.swapaxes(Vt, -1, -2) @ (np.swapaxes(U, -1, -2) * gain[..., :, None])
 
 
-def null_projector(J):
+def null_projector(J: ArrayLike) -> np.ndarray:
     """P = I − J†J, eq. (3.54): projects joint velocities onto N(J) (internal motions)."""
     J = jacobian_matrix(J)
     return np.eye(J.shape[-1]) - pinv(J) @ J

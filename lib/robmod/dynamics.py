@@ -15,15 +15,27 @@ parameters as arguments, so changing a mass or a gear ratio (``model.with_parame
 the direct dynamics (Euler as on the slides, or RK4) and reports kinetic and potential energy.
 """
 
-from dataclasses import dataclass
+import functools
+import math
+from dataclasses import dataclass, fields as dataclass_fields
 
 import numpy as np
+from numpy.typing import ArrayLike
 
+from . import orientation
 from . import robots as _robots
-from ._checks import choice, fields
+from ._checks import MAX_SAMPLES, broadcast, choice, describe, fields, number, serial_arm, vectors
+from .arm import SerialArm, jacobian_column
+from .errors import DivergenceError, SingularityError
 
 PARAMETER_NAMES = ("m", "m ℓCx", "m ℓCy", "m ℓCz", "Îxx", "Îxy", "Îxz", "Îyy", "Îyz", "Îzz", "Im")
 _LINK_KEYS = {"mass", "com", "inertia", "motor_mass", "rotor_inertia", "gear_ratio", "viscous", "coulomb"}
+_OPTIONAL = {"motor_mass": 0, "rotor_inertia": 0, "gear_ratio": 1, "viscous": 0, "coulomb": 0}
+_NOT_NEGATIVE = ("mass", "motor_mass", "rotor_inertia", "viscous", "coulomb")
+#: B(q) counts as singular where its smallest eigenvalue is below this × its largest.
+INERTIA_TOL = 1e-12
+#: dt λ_max beyond which an explicit step is unstable for the fastest friction mode λ (real, negative).
+STABILITY_LIMIT = {"euler": 2.0, "rk4": 2.785}
 
 
 @dataclass(frozen=True)
@@ -41,87 +53,131 @@ class Physical:
     gravity: np.ndarray  # g₀ in the base frame
 
 
-def _value(expr, names, where):
-    try:
-        return float(_robots.evaluate(expr, names))
-    except (ValueError, TypeError, ZeroDivisionError) as exc:
-        raise ValueError(f"{where}: {exc}") from None
-
-
 def _dynamics_table(arm):
-    spec = arm.spec or {}
-    file = spec.get("file", arm.label)
-    if "dynamics" not in spec:
+    """The robot file's [dynamics] table and the file's name (for messages)."""
+    table, file = serial_arm(arm).file_table("dynamics"), arm.file_table("file") or arm.label
+    if table is None:
         raise ValueError(f"{file}: no [dynamics] section — {arm.label} has no dynamic data (masses, inertias)")
-    return spec["dynamics"], file
+    if not isinstance(table, dict):
+        raise ValueError(f"{file}: [dynamics] must be a table")
+    return table, file
 
 
-def physical_symbols(arm):
+def _read(arm, names, convert):
+    """The one parser of the robot file's [dynamics] table: a :class:`Physical` of ``convert(value)`` entries.
+
+    ``names`` holds the arm's parameters as numbers (``convert=float``) or as sympy symbols; every error names the
+    file, the link and the field.
+    """
+    dyn, file = _dynamics_table(arm)
+    links = dyn.get("links", [])
+    if not isinstance(links, list) or len(links) != arm.n:
+        got = len(links) if isinstance(links, list) else describe(links)
+        raise ValueError(f"{file}: [dynamics] must have one [[dynamics.links]] per joint ({arm.n}); got {got}")
+
+    def value(x, where):
+        try:
+            return convert(_robots.evaluate(x, names))
+        except (ValueError, TypeError) as exc:
+            raise ValueError(f"{where}: {exc}") from None
+
+    def array(x, shape, where):
+        if np.shape(x) != shape:
+            raise ValueError(f"{where} must have shape {shape}; got {x!r:.60}")
+        return np.array([value(v, where) for v in np.ravel(np.array(x, dtype=object))], dtype=object).reshape(shape)
+
+    out = {k: [] for k in ("mass", "com", "inertia", *_OPTIONAL)}
+    for i, link in enumerate(links, start=1):
+        where = f"{file}: dynamics link {i}"
+        fields(link, _LINK_KEYS, ("mass", "com", "inertia"), where)
+        out["com"].append(array(link["com"], (3,), f"{where}, com"))
+        out["inertia"].append(array(link["inertia"], (3, 3), f"{where}, inertia"))
+        out["mass"].append(value(link["mass"], f"{where}, mass"))
+        for key, default in _OPTIONAL.items():
+            out[key].append(value(link.get(key, default), f"{where}, {key}"))
+    gravity = array(dyn.get("gravity", [0, 0, "-9.81"]), (3,), f"{file}: dynamics gravity")
+    dtype = float if convert is float else object
+    return Physical(**{k: np.array(v, dtype=dtype) for k, v in out.items()}, gravity=gravity.astype(dtype))
+
+
+def _check_physical(phys, file):
+    """Refuse data that no body has: a non-symmetric or indefinite inertia, a negative mass, rotor inertia or
+    friction coefficient (B indefinite, energy created)."""
+    for i in range(len(phys.mass)):
+        where = f"{file}: dynamics link {i + 1}"
+        inertia = phys.inertia[i]
+        if not np.allclose(inertia, inertia.T):
+            raise ValueError(f"{where}: the inertia tensor must be symmetric; got {inertia.tolist()}")
+        eig = np.linalg.eigvalsh(inertia)
+        if np.min(eig) < -1e-12:
+            raise ValueError(f"{where}: the inertia tensor must be positive semi-definite; its eigenvalues are "
+                             f"{np.round(eig, 6).tolist()}")
+        for key in _NOT_NEGATIVE:
+            v = getattr(phys, key)[i]
+            if v < 0:
+                what = "the mass" if key == "mass" else key
+                raise ValueError(f"{where}: {what} must not be negative; got {v:g}")
+
+
+def physical(arm: SerialArm) -> Physical:
+    """The robot file's [dynamics] section evaluated with the arm's parameters and checked: a :class:`Physical`.
+
+    Raises
+    ------
+    ValueError
+        Naming the file, the link and the field: a missing or unknown field, an expression that does not
+        evaluate to a finite number, a non-symmetric or indefinite inertia tensor, a negative mass, motor mass,
+        rotor inertia or friction coefficient.
+    """
+    phys = _read(arm, {"pi": math.pi, **serial_arm(arm).parameters}, float)
+    _check_physical(phys, _dynamics_table(arm)[1])
+    return phys
+
+
+def physical_symbols(arm: SerialArm) -> Physical:
     """The [dynamics] data in sympy, in the file's parameter symbols: a :class:`Physical` of object arrays."""
     import sympy as sp
 
     from . import symbolic
 
-    dyn, _ = _dynamics_table(arm)
-    names = {"pi": sp.pi, **symbolic.parameter_symbols(arm)}
-    ev = lambda x: sp.sympify(_robots.evaluate(x, names), rational=True)  # noqa: E731
-    links = dyn.get("links", [])
-    get = lambda key, default: np.array([ev(link.get(key, default)) for link in links], dtype=object)  # noqa: E731
-    com = np.array([[ev(x) for x in link["com"]] for link in links], dtype=object)
-    inertia = np.array([[[ev(x) for x in row] for row in link["inertia"]] for link in links], dtype=object)
-    gravity = np.array([ev(x) for x in dyn.get("gravity", [0, 0, "-9.81"])], dtype=object)
-    return Physical(mass=get("mass", 0), com=com, inertia=inertia, motor_mass=get("motor_mass", 0),
-                    rotor_inertia=get("rotor_inertia", 0), gear_ratio=get("gear_ratio", 1), viscous=get("viscous", 0),
-                    coulomb=get("coulomb", 0), gravity=gravity)
+    return _read(arm, {"pi": sp.pi, **symbolic.parameter_symbols(serial_arm(arm))}, lambda x: sp.sympify(x, rational=True))
 
 
-def physical(arm):
-    """The robot file's [dynamics] section evaluated with the arm's parameters, checked (a :class:`Physical`)."""
-    dyn, file = _dynamics_table(arm)
-    names = {"pi": np.pi, **arm.spec["parameters"]}
-    links = dyn.get("links", [])
-    if len(links) != arm.n:
-        raise ValueError(f"{file}: [dynamics] must have one [[dynamics.links]] per joint ({arm.n}); got {len(links)}")
-    out = {k: [] for k in ("mass", "com", "inertia", "motor_mass", "rotor_inertia", "gear_ratio", "viscous", "coulomb")}
-    for i, link in enumerate(links, start=1):
-        where = f"{file}: dynamics link {i}"
-        fields(link, _LINK_KEYS, ("mass", "com", "inertia"), where)
-        com = np.array([_value(x, names, f"{where}, com") for x in link["com"]])
-        inertia = np.array([[_value(x, names, f"{where}, inertia") for x in row] for row in link["inertia"]])
-        if com.shape != (3,) or inertia.shape != (3, 3):
-            raise ValueError(f"{where}: com must have 3 entries and inertia be 3×3; got {com.shape}, {inertia.shape}")
-        if not np.allclose(inertia, inertia.T):
-            raise ValueError(f"{where}: the inertia tensor must be symmetric; got {inertia.tolist()}")
-        if np.min(np.linalg.eigvalsh(inertia)) < -1e-12:
-            raise ValueError(f"{where}: the inertia tensor must be positive semi-definite; its eigenvalues are "
-                             f"{np.round(np.linalg.eigvalsh(inertia), 6).tolist()}")
-        m = _value(link["mass"], names, f"{where}, mass")
-        if m < 0:
-            raise ValueError(f"{where}: the mass must not be negative; got {m}")
-        out["mass"].append(m)
-        out["com"].append(com)
-        out["inertia"].append(inertia)
-        optional = (("motor_mass", 0), ("rotor_inertia", 0), ("gear_ratio", 1), ("viscous", 0), ("coulomb", 0))
-        for key, default in optional:
-            out[key].append(_value(link.get(key, default), names, f"{where}, {key}"))
-    g = np.array([_value(x, names, f"{file}: dynamics gravity") for x in dyn.get("gravity", [0, 0, "-9.81"])])
-    return Physical(**{k: np.array(v) for k, v in out.items()}, gravity=g)
-
-
-def parameters(phys):
-    """π (n × 11): per augmented link i (link i + the motor of joint i+1, at the origin of frame i) the mass,
-    first moments m ℓ_C, inertia tensor Î about the origin of frame i, and the rotor inertia I_mi (Sec. 7.2.2)."""
+def dynamic_parameters(phys: Physical) -> np.ndarray:
+    """π (n × 11) of eq. (7.81): per augmented link i (link i + the motor of joint i+1, at the origin of frame i) the
+    mass, first moments m ℓ_C, inertia tensor Î about the origin of frame i, and the rotor inertia I_mi (Sec. 7.2.2)."""
+    if not isinstance(phys, Physical):
+        raise TypeError(f"phys must be the Physical data of dynamics.physical(arm); got {describe(phys)}")
     n = len(phys.mass)
-    pi = np.zeros((n, 11), dtype=phys.mass.dtype)  # float, or object for sympy (physical_symbols)
+    params = np.zeros((n, 11), dtype=phys.mass.dtype)  # float, or object for sympy (physical_symbols)
+    eye = np.eye(3, dtype=int) if params.dtype == object else np.eye(3)  # exact in sympy
     for i in range(n):
         m, r, IC = phys.mass[i], phys.com[i], phys.inertia[i]
-        eye = np.eye(3, dtype=int) if pi.dtype == object else np.eye(3)  # exact in sympy
         I_o = IC + m * (r @ r * eye - np.outer(r, r))  # parallel axis to the frame origin (the motor: none)
-        pi[i, 0] = m + (phys.motor_mass[i + 1] if i + 1 < n else 0)
-        pi[i, 1:4] = m * r
-        pi[i, 4:10] = I_o[0, 0], I_o[0, 1], I_o[0, 2], I_o[1, 1], I_o[1, 2], I_o[2, 2]
-        pi[i, 10] = phys.rotor_inertia[i]
-    return pi
+        params[i, 0] = m + (phys.motor_mass[i + 1] if i + 1 < n else 0)
+        params[i, 1:4] = m * r
+        params[i, 4:10] = I_o[0, 0], I_o[0, 1], I_o[0, 2], I_o[1, 1], I_o[1, 2], I_o[2, 2]
+        params[i, 10] = phys.rotor_inertia[i]
+    return params
+
+
+@dataclass(frozen=True)
+class Derivation:
+    """The sympy derivation behind a :class:`Model` (``model.symbolic``), in the symbols π_i,k of the dynamic
+    parameters of the augmented links (``model.params`` holds their values); :meth:`Model.in_physical_symbols`
+    writes an expression in the robot file's symbols instead."""
+
+    q: list  # joint variables ϑ_i / d_i
+    qd: list  # their velocities qd_i
+    qdd: list  # their accelerations qdd_i
+    P: object  # n × 11 sympy Matrix of the symbols π_i,k (rows: augmented links; columns: PARAMETER_NAMES)
+    kr: list  # gear ratios kr_i
+    geometry: list  # the robot file's parameter symbols (lengths …), arguments of the numeric functions
+    B: object  # B(q), n × n, eq. (7.32)
+    C: object  # C(q, q̇), n × n, eq. (7.45)
+    g: object  # g(q), n × 1, eq. (7.39)
+    U: object  # U(q), eq. (7.36)
+    Y: object  # the regressor Y(q, q̇, q̈), n × 11 n, eq. (7.81)
 
 
 def _derive(arm):
@@ -141,13 +197,10 @@ def _derive(arm):
     o, z, R = [F[:3, 3] for F in T], [F[:3, 2] for F in T], [F[:3, :3] for F in T]
     B, U = sp.zeros(n, n), 0
     for i in range(1, n + 1):
-        Jo, JO = sp.zeros(3, n), sp.zeros(3, n)
-        for j in range(1, i + 1):
-            if arm.links[j - 1].revolute:
-                Jo[:, j - 1] = z[j - 1].cross(o[i] - o[j - 1])
-                JO[:, j - 1] = z[j - 1]
-            else:
-                Jo[:, j - 1] = z[j - 1]
+        # partial Jacobians of the origin of frame i (link i's first moment enters through π): eq. (7.16)–(7.17)
+        cols = [jacobian_column(arm.links[j].revolute, z[j], o[i], o[j]) for j in range(i)]
+        Jo = sp.Matrix(3, n, lambda r, c: cols[c][r] if c < i else 0)
+        JO = sp.Matrix(3, n, lambda r, c: cols[c][3 + r] if c < i else 0)
         m, h = P[i - 1, 0], P[i - 1, 1:4].T
         Ixx, Ixy, Ixz, Iyy, Iyz, Izz = P[i - 1, 4:10]
         I_o = sp.Matrix([[Ixx, Ixy, Ixz], [Ixy, Iyy, Iyz], [Ixz, Iyz, Izz]])
@@ -155,11 +208,8 @@ def _derive(arm):
         Sc = symbolic.skew(c)
         B += m * Jo.T * Jo - Jo.T * Sc * JO + JO.T * Sc * Jo + JO.T * R[i] * I_o * R[i].T * JO
         U += -(g0.T * (m * o[i] + c))[0]
-        # rotor i, on link i−1: axial speed z_{i-1}ᵀ ω_{i-1} + k_ri q̇_i
-        JO_prev = sp.zeros(3, n)
-        for j in range(1, i):
-            if arm.links[j - 1].revolute:
-                JO_prev[:, j - 1] = z[j - 1]
+        # rotor i, on link i−1: axial speed z_{i-1}ᵀ ω_{i-1} + k_ri q̇_i, ω_{i-1} from the columns of joints 1 … i−1
+        JO_prev = sp.Matrix(3, n, lambda r, c: cols[c][3 + r] if c < i - 1 else 0)
         a = JO_prev.T * z[i - 1]
         a[i - 1] += kr[i - 1]
         B += P[i - 1, 10] * a * a.T
@@ -174,8 +224,8 @@ def _derive(arm):
     tau = B * sp.Matrix(qdd) + C * sp.Matrix(qd) + g
     Y = tau.jacobian(list(P))  # τ is linear in π: Y = ∂τ/∂π exactly
     geometry = list(symbolic.parameter_symbols(arm).values())  # lengths a_i, d_i: arguments too
-    return dict(q=q, qd=qd, qdd=qdd, P=P, kr=kr, geometry=geometry, B=B, C=C, g=g,
-                U=symbolic.simplify(sp.Matrix([U]))[0], Y=Y)
+    return Derivation(q=q, qd=qd, qdd=qdd, P=P, kr=kr, geometry=geometry, B=B, C=C, g=g,
+                      U=symbolic.simplify(sp.Matrix([U]))[0], Y=Y)
 
 
 def _numeric(expr, args, vector=False):
@@ -194,107 +244,268 @@ def _numeric(expr, args, vector=False):
     return evaluate
 
 
+def _overflow_checked(method):
+    """Run a Model method with numpy's overflow warnings off: it ends with :func:`_finite`, which says it clearly."""
+    @functools.wraps(method)
+    def quiet(*args, **kwargs):
+        with np.errstate(over="ignore", invalid="ignore"):
+            return method(*args, **kwargs)
+    return quiet
+
+
+def _finite(value, what, **inputs):
+    """``value`` when finite; a ValueError naming the inputs (too large for a finite answer) otherwise."""
+    if not np.all(np.isfinite(value)):
+        sizes = ", ".join(f"max |{k}| = {float(np.max(np.abs(v), initial=0.0)):.3g}" for k, v in inputs.items())
+        raise ValueError(f"{what} is not finite for these inputs: they are too large ({sizes})")
+    return value
+
+
 class Model:
-    """The joint-space dynamic model B(q) q̈ + C(q, q̇) q̇ + F_v q̇ + F_s sgn(q̇) + g(q) = τ − Jᵀ(q) h_e, eq. (7.81)."""
+    """The joint-space dynamic model B(q) q̈ + C(q, q̇) q̇ + F_v q̇ + F_s sgn(q̇) + g(q) = τ − Jᵀ(q) h_e, eq. (7.81).
 
-    def __init__(self, arm, derivation, phys):
-        self.arm, self.n, self.sym, self.phys = arm, arm.n, derivation, phys
-        self.pi = parameters(phys)
+    Made by :func:`lagrange`. ``model.symbolic`` is the sympy :class:`Derivation`, ``model.params`` the values of
+    its dynamic parameters π (n × 11, columns :data:`PARAMETER_NAMES`), ``model.phys`` the robot file's
+    :class:`Physical` data. Every method takes configurations ``(..., n)`` and broadcasts over leading axes.
+    """
+
+    def __init__(self, arm: SerialArm, derivation: Derivation, phys: Physical):
+        if not isinstance(derivation, Derivation):
+            raise TypeError(f"derivation must be the Derivation of dynamics.lagrange; got {describe(derivation)}")
+        self.arm, self.n, self.symbolic, self.phys = serial_arm(arm), arm.n, derivation, phys
+        self.params = dynamic_parameters(phys)
         d = derivation
-        self.geometry = [float(v) for v in arm.spec["parameters"].values()]
-        G = d["geometry"]
-        self._B = _numeric(d["B"], [d["q"], list(d["P"]), d["kr"], G])
-        self._C = _numeric(d["C"], [d["q"], d["qd"], list(d["P"]), d["kr"], G])
-        self._g = _numeric(d["g"], [d["q"], list(d["P"]), G], vector=True)
-        self._U = _numeric(d["U"], [d["q"], list(d["P"]), G])
-        self._Y = _numeric(d["Y"], [d["q"], d["qd"], d["qdd"], d["kr"], G])
+        self.geometry = [float(v) for v in arm.parameters.values()]
+        G = d.geometry
+        self._B = _numeric(d.B, [d.q, list(d.P), d.kr, G])
+        self._C = _numeric(d.C, [d.q, d.qd, list(d.P), d.kr, G])
+        self._g = _numeric(d.g, [d.q, list(d.P), G], vector=True)
+        self._U = _numeric(d.U, [d.q, list(d.P), G])
+        self._Y = _numeric(d.Y, [d.q, d.qd, d.qdd, d.kr, G])
 
-    def with_parameters(self, **params):
+    @property
+    def sym(self):
+        """The old name of :attr:`symbolic`, as a dict (notebook 08 still reads it): delete when it switches."""
+        return {f.name: getattr(self.symbolic, f.name) for f in dataclass_fields(self.symbolic)}
+
+    @property
+    def pi(self):
+        """The old name of :attr:`params` (notebook 08 still reads it): delete when it switches."""
+        return self.params
+
+    def with_parameters(self, **params: float) -> "Model":
         """The same model with robot-file parameters changed (e.g. ``ml2=60``, ``kr1=50``): no new derivation."""
-        arm = _robots.load(self.arm.spec["path"], **{**self.arm.spec["parameters"], **params})
-        return Model(arm, self.sym, physical(arm))
+        arm = self.arm.with_parameters(**params)
+        return Model(arm, self.symbolic, physical(arm))
 
     def in_physical_symbols(self, expr):
-        """A derived expression (e.g. ``model.sym["B"]``) with π written in the robot file's physical symbols."""
-        P = self.sym["P"]
-        pi = parameters(physical_symbols(self.arm))
-        return expr.xreplace({P[i, k]: pi[i, k] for i in range(self.n) for k in range(11)})
+        """A derived expression (e.g. ``model.symbolic.B``) with π written in the robot file's physical symbols."""
+        if not hasattr(expr, "xreplace"):
+            raise TypeError(f"expr must be a sympy expression of the derivation (model.symbolic.B, …); got "
+                            f"{describe(expr)}")
+        P = self.symbolic.P
+        params = dynamic_parameters(physical_symbols(self.arm))
+        return expr.xreplace({P[i, k]: params[i, k] for i in range(self.n) for k in range(11)})
 
-    def _cols(self, x, name):
-        x = self.arm.check_q(x, name)
-        return x, [x[..., i] for i in range(self.n)]
+    def _states(self, **named):
+        """Each named joint array checked as (..., n), and their batch shapes checked to broadcast."""
+        arrays = {name: self.arm.check_q(x, name) for name, x in named.items()}
+        broadcast(*arrays.items())
+        return arrays.values()
 
-    def _args(self):
-        return list(self.pi.ravel()), list(self.phys.gear_ratio)
+    def _cols(self, x):
+        return [x[..., i] for i in range(self.n)]
 
-    def B(self, q):
-        """Inertia matrix B(q), eq. (7.32): symmetric positive definite; ``(..., n)`` → ``(..., n, n)``."""
-        _, qc = self._cols(q, "q")
-        P, kr = self._args()
-        return self._B(qc, P, kr, self.geometry)
+    def _angles(self, q):
+        """The columns of q with revolute joints wrapped to (−π, π]: exact (they enter through sin, cos only), and
+        sums such as ϑ1 + ϑ2 of huge angles stay finite."""
+        return self._cols(np.where(self.arm.revolute, orientation.wrap(q), q))
 
-    def C(self, q, qd):
-        """C(q, q̇) from the Christoffel symbols c_ijk = ½(∂b_ij/∂q_k + ∂b_ik/∂q_j − ∂b_jk/∂q_i), eq. (7.45)."""
-        _, qc = self._cols(q, "q")
-        _, qdc = self._cols(qd, "qd")
-        P, kr = self._args()
-        return self._C(qc, qdc, P, kr, self.geometry)
+    # the terms of eq. (7.81) for checked float arrays (q, q̇ (..., n), h_e (..., 6) or None)
+    def _inertia(self, q):
+        return self._B(self._angles(q), list(self.params.ravel()), list(self.phys.gear_ratio), self.geometry)
 
-    def g(self, q):
-        """Gravity torques g(q) = (∂U/∂q)ᵀ, eq. (7.39)."""
-        _, qc = self._cols(q, "q")
-        return self._g(qc, list(self.pi.ravel()), self.geometry)
+    def _coriolis(self, q, qd):
+        return self._C(self._angles(q), self._cols(qd), list(self.params.ravel()), list(self.phys.gear_ratio),
+                       self.geometry)
 
-    def friction(self, qd):
-        """F_v q̇ + F_s sgn(q̇): viscous and Coulomb friction at the joints."""
-        qd = self.arm.check_q(qd, "qd")
+    def _gravity(self, q):
+        return self._g(self._angles(q), list(self.params.ravel()), self.geometry)
+
+    def _friction(self, qd):
         return self.phys.viscous * qd + self.phys.coulomb * np.sign(qd)
 
-    def regressor(self, q, qd, qdd):
-        """Y(q, q̇, q̈) with τ = Y π (friction and contact aside), eq. (7.81): ``(..., n, 11 n)``."""
-        _, qc = self._cols(q, "q")
-        _, qdc = self._cols(qd, "qd")
-        _, qddc = self._cols(qdd, "qdd")
-        return self._Y(qc, qdc, qddc, list(self.phys.gear_ratio), self.geometry)
+    def _contact(self, q, he):
+        return 0.0 if he is None else (np.swapaxes(self.arm.jacobian(q), -1, -2) @ he[..., None])[..., 0]
 
-    def inverse(self, q, qd, qdd, he=None):
-        """Inverse dynamics τ = B q̈ + C q̇ + F_v q̇ + F_s sgn(q̇) + g + Jᵀ h_e, batched over trajectories."""
-        q, qd, qdd = (np.asarray(x, dtype=float) for x in (q, qd, qdd))
-        tau = (self.B(q) @ qdd[..., None])[..., 0] + (self.C(q, qd) @ qd[..., None])[..., 0] + self.g(q)
-        return tau + self.friction(qd) + self.contact(q, he)
+    def _acceleration(self, q, qd, tau, he):
+        """q̈ = B⁻¹(τ − τ′), eq. (7.111); SingularityError naming q where B(q) is not positive definite."""
+        rest = (self._coriolis(q, qd) @ qd[..., None])[..., 0] + self._gravity(q) + self._friction(qd)
+        return np.linalg.solve(self._invertible(q), (tau - rest - self._contact(q, he))[..., None])[..., 0]
 
-    def contact(self, q, he):
-        """Jᵀ(q) h_e: the joint torques that balance a contact wrench h_e (6,) at the end-effector (0 without)."""
+    def _invertible(self, q):
+        """B(q), checked to be positive definite (its smallest eigenvalue above INERTIA_TOL × its largest)."""
+        B = self._inertia(q)
+        w = np.linalg.eigvalsh(B)
+        bad = w[..., 0] <= INERTIA_TOL * np.abs(w[..., -1])
+        if np.any(bad):
+            i = np.unravel_index(np.argmax(bad), bad.shape) if bad.ndim else ()
+            raise SingularityError(f"B(q) cannot be inverted at q = {np.round(q[i], 6).tolist()}: its eigenvalues are "
+                                   f"{np.round(w[i], 6).tolist()} (no inertia about some joint: give the links "
+                                   "mass or the rotors inertia)")
+        return B
+
+    def _he(self, he, q):
         if he is None:
-            return 0.0
-        J = self.arm.jacobian(q)
-        return (np.swapaxes(J, -1, -2) @ np.asarray(he, dtype=float)[..., None])[..., 0]
+            return None
+        he = vectors(he, 6, "he")
+        broadcast(("q", q), ("he", he))
+        return he
 
-    def forward(self, q, qd, tau, he=None):
-        """Direct dynamics q̈ = B⁻¹(q)(τ − τ′), τ′ = C q̇ + F_v q̇ + F_s sgn(q̇) + g + Jᵀ h_e, eq. (7.111)."""
-        q, qd, tau = (np.asarray(x, dtype=float) for x in (q, qd, tau))
-        rest = (self.C(q, qd) @ qd[..., None])[..., 0] + self.g(q) + self.friction(qd) + self.contact(q, he)
-        return np.linalg.solve(self.B(q), (tau - rest)[..., None])[..., 0]
+    def B(self, q: ArrayLike) -> np.ndarray:
+        """Inertia matrix B(q), eq. (7.32): symmetric positive definite; ``(..., n)`` → ``(..., n, n)``.
 
-    def kinetic_energy(self, q, qd):
-        """T = ½ q̇ᵀ B(q) q̇, eq. (7.33)."""
-        qd = np.asarray(qd, dtype=float)
-        return 0.5 * np.einsum("...i,...ij,...j->...", qd, self.B(q), qd)
+        Raises
+        ------
+        ValueError
+            When q does not have n joint values in its last axis, or is not finite and real.
+        """
+        (q,) = self._states(q=q)
+        return _finite(self._inertia(q), "B(q)", q=q)
 
-    def potential_energy(self, q):
-        """U(q) = −Σ g₀ᵀ (m_i p_i + R_i m_i ℓ_Ci), eq. (7.36), up to a constant."""
-        _, qc = self._cols(q, "q")
-        return self._U(qc, list(self.pi.ravel()), self.geometry)
+    @_overflow_checked
+    def C(self, q: ArrayLike, qd: ArrayLike) -> np.ndarray:
+        """C(q, q̇) from the Christoffel symbols c_ijk = ½(∂b_ij/∂q_k + ∂b_ik/∂q_j − ∂b_jk/∂q_i), eq. (7.45).
+
+        Parameters
+        ----------
+        q, qd : array_like, shape (..., n)
+            Joint positions [rad, m] and velocities [rad/s, m/s], broadcast against each other.
+
+        Returns
+        -------
+        ndarray, shape (..., n, n)
+            C(q, q̇), with Ḃ − 2C skew-symmetric.
+
+        Raises
+        ------
+        ValueError
+            When q or qd has the wrong shape, is not finite, or their batches do not broadcast.
+        """
+        q, qd = self._states(q=q, qd=qd)
+        return _finite(self._coriolis(q, qd), "C(q, q̇)", qd=qd)
+
+    def g(self, q: ArrayLike) -> np.ndarray:
+        """Gravity torques g(q) = (∂U/∂q)ᵀ, eq. (7.39): ``(..., n)`` → ``(..., n)``."""
+        (q,) = self._states(q=q)
+        return _finite(self._gravity(q), "g(q)", q=q)
+
+    @_overflow_checked
+    def friction(self, qd: ArrayLike) -> np.ndarray:
+        """F_v q̇ + F_s sgn(q̇): viscous and Coulomb friction at the joints, ``(..., n)`` → ``(..., n)``."""
+        (qd,) = self._states(qd=qd)
+        return _finite(self._friction(qd), "the friction torque", qd=qd)
+
+    @_overflow_checked
+    def regressor(self, q: ArrayLike, qd: ArrayLike, qdd: ArrayLike) -> np.ndarray:
+        """Y(q, q̇, q̈) with τ = Y π (friction and contact aside), eq. (7.81): ``(..., n, 11 n)``."""
+        q, qd, qdd = self._states(q=q, qd=qd, qdd=qdd)
+        Y = self._Y(self._angles(q), self._cols(qd), self._cols(qdd), list(self.phys.gear_ratio), self.geometry)
+        return _finite(Y, "Y(q, q̇, q̈)", qd=qd, qdd=qdd)
+
+    @_overflow_checked
+    def inverse(self, q: ArrayLike, qd: ArrayLike, qdd: ArrayLike, he: ArrayLike | None = None) -> np.ndarray:
+        """Inverse dynamics τ = B q̈ + C q̇ + F_v q̇ + F_s sgn(q̇) + g + Jᵀ h_e, batched over trajectories.
+
+        Parameters
+        ----------
+        q, qd, qdd : array_like, shape (..., n)
+            Joint positions, velocities and accelerations [rad, rad/s, rad/s²; m, m/s, m/s² for prismatic].
+        he : array_like, shape (6,) or (..., 6), optional
+            The wrench [f; μ] the end-effector exerts on the environment [N, N m], in the base frame.
+
+        Returns
+        -------
+        ndarray, shape (..., n)
+            The joint torques (forces) τ [N m, N].
+
+        Raises
+        ------
+        ValueError
+            When an input has the wrong shape or is not finite and real, or their batches do not broadcast.
+        """
+        q, qd, qdd = self._states(q=q, qd=qd, qdd=qdd)
+        he = self._he(he, q)
+        tau = ((self._inertia(q) @ qdd[..., None])[..., 0] + (self._coriolis(q, qd) @ qd[..., None])[..., 0]
+               + self._gravity(q) + self._friction(qd) + self._contact(q, he))
+        return _finite(tau, "τ", qd=qd, qdd=qdd)
+
+    def contact(self, q: ArrayLike, he: ArrayLike | None) -> np.ndarray | float:
+        """Jᵀ(q) h_e: the joint torques that balance a contact wrench h_e (6,) at the end-effector (0 without)."""
+        (q,) = self._states(q=q)
+        return self._contact(q, self._he(he, q))
+
+    @_overflow_checked
+    def forward(self, q: ArrayLike, qd: ArrayLike, tau: ArrayLike, he: ArrayLike | None = None) -> np.ndarray:
+        """Direct dynamics q̈ = B⁻¹(q)(τ − τ′), τ′ = C q̇ + F_v q̇ + F_s sgn(q̇) + g + Jᵀ h_e, eq. (7.111).
+
+        Parameters
+        ----------
+        q, qd : array_like, shape (..., n)
+            Joint positions and velocities.
+        tau : array_like, shape (..., n)
+            The joint torques (forces) [N m, N].
+        he : array_like, shape (6,) or (..., 6), optional
+            The contact wrench at the end-effector [N, N m].
+
+        Returns
+        -------
+        ndarray, shape (..., n)
+            The joint accelerations q̈.
+
+        Raises
+        ------
+        SingularityError
+            Where B(q) cannot be inverted (no inertia about some joint): the message names q.
+        ValueError
+            When an input has the wrong shape or is not finite and real.
+        """
+        q, qd, tau = self._states(q=q, qd=qd, tau=tau)
+        return _finite(self._acceleration(q, qd, tau, self._he(he, q)), "q̈", qd=qd, tau=tau)
+
+    @_overflow_checked
+    def kinetic_energy(self, q: ArrayLike, qd: ArrayLike) -> np.ndarray:
+        """T = ½ q̇ᵀ B(q) q̇, eq. (7.33): ``(..., n)`` → ``(...)``."""
+        q, qd = self._states(q=q, qd=qd)
+        return _finite(0.5 * np.einsum("...i,...ij,...j->...", qd, self._inertia(q), qd), "the kinetic energy", qd=qd)
+
+    def potential_energy(self, q: ArrayLike) -> np.ndarray:
+        """U(q) = −Σ g₀ᵀ (m_i p_i + R_i m_i ℓ_Ci), eq. (7.36), up to a constant: ``(..., n)`` → ``(...)``."""
+        (q,) = self._states(q=q)
+        return _finite(self._U(self._angles(q), list(self.params.ravel()), self.geometry), "U(q)", q=q)
+
+    def _friction_rate(self, q):
+        """λ_max, the largest eigenvalue of B⁻¹(q) F_v [1/s]: the fastest rate at which friction damps q̇ at q."""
+        rates = np.linalg.eigvals(np.linalg.solve(self._invertible(q), np.diag(self.phys.viscous)))
+        return float(np.max(rates.real, initial=0.0))
 
 
 MAX_SYMBOLIC_JOINTS = 3  # beyond this the sympy derivation can take minutes: use newton_euler
 
 
-def lagrange(arm):
+def lagrange(arm: SerialArm) -> Model:
     """The Lagrangian dynamic model of ``arm`` (a :class:`Model`); needs the robot file's [dynamics] section.
 
     The derivation is symbolic (seconds for up to three joints); an arm with more joints is refused with a
     ValueError that points to :func:`newton_euler`, which computes its inverse dynamics numerically.
+
+    Raises
+    ------
+    ValueError
+        When the robot file has no valid [dynamics] section (see :func:`physical`), or the arm has more than
+        MAX_SYMBOLIC_JOINTS joints.
+    TypeError
+        When arm is not a SerialArm.
     """
     phys = physical(arm)
     if arm.n > MAX_SYMBOLIC_JOINTS:
@@ -322,55 +533,200 @@ class Simulation:
         return self.kinetic + self.potential
 
 
-def integrate(model, q0, qd0, T=1.0, dt=1e-3, tau=None, method="rk4", he=None):
+def _grid(T, dt):
+    """The number of steps N with N dt = T (T a whole number of steps), at most MAX_SAMPLES."""
+    T, dt = number(T, "the duration T", positive=True), number(dt, "the step dt", positive=True)
+    if dt > T:
+        raise ValueError(f"need 0 < dt ≤ T; got T = {T:g}, dt = {dt:g}")
+    steps = T / dt
+    if steps > MAX_SAMPLES:
+        raise ValueError(f"T/dt = {steps:.3g} steps is more than one run takes ({MAX_SAMPLES:.0e}); raise dt or "
+                         "shorten T")
+    N = round(steps)
+    if abs(steps - N) > 1e-6 * N:
+        raise ValueError(f"the duration T = {T:g} must be a whole number of steps dt = {dt:g} (T/dt = {steps:.6g}), so "
+                         "that the grid ends at T")
+    return N, dt
+
+
+def _torque(tau, n):
+    """τ(t, q, q̇) from ``tau``: None (free motion), a constant (n,) array, or a callable checked at each call."""
+    if tau is None:
+        return lambda t, q, qd: np.zeros(n)
+    if callable(tau):
+        def checked(t, q, qd):
+            value = vectors(tau(t, q, qd), n, "tau(t, q, q̇)")
+            if value.shape != (n,):
+                raise ValueError(f"tau(t, q, q̇) must give {n} torques (shape ({n},)); got shape {value.shape}")
+            return value
+        return checked
+    constant = vectors(tau, n, "tau")
+    if constant.shape != (n,):
+        raise ValueError(f"tau must be {n} constant torques (shape ({n},)) or a function tau(t, q, q̇); got shape "
+                         f"{constant.shape}")
+    return lambda t, q, qd: constant
+
+
+def integrate(model: Model, q0: ArrayLike, qd0: ArrayLike, T: float = 1.0, dt: float = 1e-3, tau=None,
+              method: str = "rk4", he: ArrayLike | None = None) -> Simulation:
     """Simulate q̈ = B⁻¹(τ − τ′) from (q0, q̇0) for 0 ≤ t ≤ T: Euler (as on the slides) or RK4; a :class:`Simulation`.
 
-    ``tau`` is None (free motion), an array (n,) held constant, or a callable τ(t, q, q̇).
+    Parameters
+    ----------
+    model : Model
+        The dynamic model (:func:`lagrange`).
+    q0, qd0 : array_like, shape (n,)
+        The initial state [rad, rad/s; m, m/s].
+    T : float
+        The duration [s], a whole number of steps.
+    dt : float
+        The step [s].
+    tau : None, array_like of shape (n,), or callable
+        No torque (free motion), constant torques, or a function ``tau(t, q, qd)`` returning (n,) torques.
+    method : {"rk4", "euler"}
+        The integrator.
+    he : array_like, shape (6,), optional
+        A constant contact wrench at the end-effector [N, N m].
+
+    Returns
+    -------
+    Simulation
+        t (N+1,), q, q̇, q̈, τ (N+1, n) and the energies.
+
+    Raises
+    ------
+    ValueError
+        When an input is malformed, or dt is too long for the viscous friction (an explicit step is unstable
+        there: the message gives the longest stable dt).
+    DivergenceError
+        When the run blows up (a non-finite state); ``err.result`` holds the Simulation up to the last good step.
+    SingularityError
+        When B(q) cannot be inverted on the way; ``err.result`` holds the run up to there.
     """
-    choice(method, ("euler", "rk4"), "method")
+    if not isinstance(model, Model):
+        raise TypeError(f"model must be a dynamics.Model (dynamics.lagrange(arm)); got {describe(model)}")
+    choice(method, tuple(STABILITY_LIMIT), "method")
+    n = model.n
     q, qd = model.arm.check_q(q0, "q0").copy(), model.arm.check_q(qd0, "qd0").copy()
-    if not (T > 0 and 0 < dt <= T):
-        raise ValueError(f"need 0 < dt ≤ T; got T = {T}, dt = {dt}")
-    if tau is None or not callable(tau):
-        constant = np.zeros(model.n) if tau is None else np.asarray(tau, dtype=float)
-        torque = lambda t, q, qd: constant  # noqa: E731
-    else:
-        torque = tau
-    N = int(round(T / dt))
+    if q.shape != (n,) or qd.shape != (n,):
+        raise ValueError(f"q0 and qd0 must be one state of shape ({n},); got shapes {q.shape}, {qd.shape}")
+    N, dt = _grid(T, dt)
+    torque = _torque(tau, n)
+    he = None if he is None else vectors(he, 6, "he")
+    _check_stable(model, q, dt, method)
     t = np.arange(N + 1) * dt
-    Q, QD, QDD, TAU = (np.empty((N + 1, model.n)) for _ in range(4))
+    Q, QD, QDD, TAU = (np.empty((N + 1, n)) for _ in range(4))
 
     def f(tk, q, qd):
-        return qd, model.forward(q, qd, torque(tk, q, qd), he)
+        """(q̇, q̈) at a (stage) state, which must still be finite: nothing non-finite reaches LAPACK."""
+        if not (np.all(np.isfinite(q)) and np.all(np.isfinite(qd))):
+            raise _BlowUp
+        with np.errstate(over="ignore", invalid="ignore"):  # an overflow is caught just below, as a blow-up
+            qdd = model._acceleration(q, qd, torque(tk, q, qd), he)
+        if not np.all(np.isfinite(qdd)):
+            raise _BlowUp
+        return qd, qdd
 
-    for k in range(N + 1):
-        TAU[k] = torque(t[k], q, qd)
-        Q[k], QD[k] = q, qd
-        QDD[k] = f(t[k], q, qd)[1]
-        if k == N:
-            break
-        if method == "euler":
-            q, qd = q + dt * qd, qd + dt * QDD[k]
-        else:
-            k1 = (qd, QDD[k])
-            k2 = f(t[k] + dt / 2, q + dt / 2 * k1[0], qd + dt / 2 * k1[1])
-            k3 = f(t[k] + dt / 2, q + dt / 2 * k2[0], qd + dt / 2 * k2[1])
-            k4 = f(t[k] + dt, q + dt * k3[0], qd + dt * k3[1])
-            q = q + dt / 6 * (k1[0] + 2 * k2[0] + 2 * k3[0] + k4[0])
-            qd = qd + dt / 6 * (k1[1] + 2 * k2[1] + 2 * k3[1] + k4[1])
+    def stopped(error, why):
+        """The error for a stopped run, carrying the run up to its last good step."""
+        k = good + 1
+        part = Simulation(t[:k], Q[:k], QD[:k], QDD[:k], TAU[:k], model.kinetic_energy(Q[:k], QD[:k]),
+                          model.potential_energy(Q[:k]))
+        return error(f"the run stopped after t = {t[max(good, 0)]:g} s: {why}; err.result holds it up to there",
+                     result=part)
+
+    good = -1  # the last step whose state and q̈ are recorded
+    try:
+        for k in range(N + 1):
+            TAU[k] = torque(t[k], q, qd)
+            QDD[k] = f(t[k], q, qd)[1]
+            Q[k], QD[k] = q, qd
+            good = k
+            if k == N:
+                break
+            if method == "euler":
+                q, qd = q + dt * qd, qd + dt * QDD[k]
+            else:
+                k1 = (qd, QDD[k])
+                k2 = f(t[k] + dt / 2, q + dt / 2 * k1[0], qd + dt / 2 * k1[1])
+                k3 = f(t[k] + dt / 2, q + dt / 2 * k2[0], qd + dt / 2 * k2[1])
+                k4 = f(t[k] + dt, q + dt * k3[0], qd + dt * k3[1])
+                q = q + dt / 6 * (k1[0] + 2 * k2[0] + 2 * k3[0] + k4[0])
+                qd = qd + dt / 6 * (k1[1] + 2 * k2[1] + 2 * k3[1] + k4[1])
+    except SingularityError as exc:
+        raise stopped(SingularityError, str(exc)) from None
+    except _BlowUp:
+        if good < 0:
+            raise ValueError(f"the initial state gives no finite q̈: q0, qd0 or tau is too large (max |q0| = "
+                             f"{np.max(np.abs(q)):.3g}, max |qd0| = {np.max(np.abs(qd)):.3g}, max |tau| = "
+                             f"{np.max(np.abs(TAU[0])):.3g})") from None
+        raise stopped(DivergenceError, "the state blew up (it is no longer finite); a smaller dt (or method='rk4') "
+                      "may follow it further") from None
     return Simulation(t, Q, QD, QDD, TAU, model.kinetic_energy(Q, QD), model.potential_energy(Q))
 
 
-def newton_euler(arm, q, qd, qdd, phys=None, he=None):
+class _BlowUp(Exception):
+    """Raised inside :func:`integrate` where a state stops being finite (turned into a DivergenceError)."""
+
+
+def _check_stable(model, q, dt, method):
+    """Refuse a step that the viscous friction makes unstable (dt λ_max beyond the method's limit), saying so."""
+    rate = model._friction_rate(q)
+    if dt * rate > STABILITY_LIMIT[method]:
+        limits = ", ".join(f"{m} dt < {lim / rate:.3g} s" for m, lim in STABILITY_LIMIT.items())
+        raise ValueError(f"the step dt = {dt:g} s is too long for the viscous friction (stiff): it damps q̇ at a rate "
+                         f"up to {rate:.3g} 1/s, so an explicit step needs {limits}; lower dt"
+                         + (" or use method='rk4'" if dt * rate <= STABILITY_LIMIT["rk4"] else ""))
+
+
+def newton_euler(arm: SerialArm, q: ArrayLike, qd: ArrayLike, qdd: ArrayLike, phys: Physical | None = None,
+                 he: ArrayLike | None = None) -> np.ndarray:
     """Inverse dynamics by the recursive Newton–Euler algorithm in the base frame (Sec. 7.5), numeric.
 
     An independent computation (no sympy, no B or C): forward recursion of ω_i, ω̇_i, p̈_i, p̈_Ci from the
     base (with p̈_0 = −g₀), backward recursion of the forces and moments, rotors included (eq. 7.107–7.112).
+
+    Parameters
+    ----------
+    arm : SerialArm
+        An arm whose robot file has a [dynamics] section (any number of joints).
+    q, qd, qdd : array_like, shape (..., n)
+        Joint positions, velocities, accelerations; a batch is looped.
+    phys : Physical, optional
+        The physical data (default :func:`physical` of the arm).
+    he : array_like, shape (6,), optional
+        The wrench [f; μ] the end-effector exerts on the environment [N, N m], base frame.
+
+    Returns
+    -------
+    ndarray, shape (..., n)
+        The joint torques (forces) τ.
+
+    Raises
+    ------
+    ValueError
+        When an input has the wrong shape or is not finite and real.
     """
-    phys = phys or physical(arm)
+    serial_arm(arm)
+    if phys is None:
+        phys = physical(arm)
+    elif not isinstance(phys, Physical) or phys.mass.dtype != float or len(phys.mass) != arm.n:
+        raise TypeError(f"phys must be the numeric Physical data of {arm.label} (dynamics.physical(arm)); got "
+                        f"{describe(phys)}")
     q, qd, qdd = (arm.check_q(x, name) for x, name in ((q, "q"), (qd, "qd"), (qdd, "qdd")))
-    if q.ndim > 1:
-        return np.array([newton_euler(arm, *row, phys=phys, he=he) for row in zip(q, qd, qdd, strict=True)])
+    batch = broadcast(("q", q), ("qd", qd), ("qdd", qdd))
+    he = None if he is None else vectors(he, 6, "he")
+    if he is not None and he.ndim > 1:
+        raise ValueError(f"he must be one wrench of shape (6,); got shape {he.shape}")
+    if batch:
+        rows = [np.broadcast_to(x, batch + (arm.n,)).reshape(-1, arm.n) for x in (q, qd, qdd)]
+        tau = [_newton_euler(arm, *row, phys, he) for row in zip(*rows, strict=True)]
+        return np.reshape(tau, batch + (arm.n,))
+    return _newton_euler(arm, q, qd, qdd, phys, he)
+
+
+def _newton_euler(arm, q, qd, qdd, phys, he):
+    """The recursion of :func:`newton_euler` for one checked state."""
     n, F = arm.n, arm.fkine_all(q)
     o, z, R = F[:, :3, 3], F[:, :3, 2], F[:, :3, :3]
     kr, Im = phys.gear_ratio, phys.rotor_inertia
@@ -406,7 +762,6 @@ def newton_euler(arm, q, qd, qdd, phys=None, he=None):
     tau = np.zeros(n)
     f_next, mu_next = np.zeros(3), np.zeros(3)  # force and moment (about o_i) that link i+1 exerts… on link i
     if he is not None:
-        he = np.asarray(he, dtype=float)
         f_next, mu_next = he[:3], he[3:] + np.cross(arm.fkine(q)[:3, 3] - o[n], he[:3])
     for i in reversed(range(n)):
         f = f_next + mass[i] * AC[i]
@@ -419,4 +774,4 @@ def newton_euler(arm, q, qd, qdd, phys=None, he=None):
         joint = mu @ z[i] if arm.links[i].revolute else f @ z[i]
         tau[i] = joint + kr[i] * Im[i] * WDM[i] @ z[i] + phys.viscous[i] * qd[i] + phys.coulomb[i] * np.sign(qd[i])
         f_next, mu_next = f, mu
-    return tau
+    return _finite(tau, "τ", qd=qd, qdd=qdd)

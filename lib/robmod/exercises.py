@@ -21,7 +21,8 @@ The verdict
 -----------
 A right answer prints one line, "✓ R: right.", and the cell passes. A blank answer raises :class:`NotAnswered`,
 a wrong one :class:`WrongAnswer`: IPython shows either as its one line (``_render_traceback_``) instead of a
-traceback, and the failed cell makes nbgrader score the exercise 0. Any use of :data:`UNANSWERED` (arithmetic,
+traceback, and the failed cell makes nbgrader score the exercise 0 (both derive from BaseException, so no library's
+``except Exception`` can turn them into another error). Any use of :data:`UNANSWERED` (arithmetic,
 indexing, numpy, formatting) raises NotAnswered too, so a checker cell that computes with a blank answer still
 says "not answered yet". A student's function runs under a time limit (:data:`SECONDS`). :func:`demo` prints a
 verdict without failing the cell, for the lecture's deliberately wrong examples.
@@ -67,8 +68,12 @@ _TINY = 1e-9
 _DEG = 180.0 / np.pi
 
 
-class Verdict(Exception):
-    """A verdict that fails the cell; IPython prints its one line instead of a traceback."""
+class Verdict(BaseException):
+    """A verdict that fails the cell; IPython prints its one line instead of a traceback.
+
+    A BaseException, like KeyboardInterrupt: no ``except Exception`` between the answer and the cell (an input check
+    in a library, a student's own code) can turn a blank answer into another error or hide a wrong one.
+    """
 
     def _render_traceback_(self):
         """The lines IPython shows for this exception: the one-line verdict."""
@@ -323,9 +328,8 @@ def _call(function, args, what, seconds=SECONDS):
     _require(function, what)
     if not callable(function):
         raise WrongAnswer(what, f"expected a function; got {type(function).__name__}")
-    args = copy.deepcopy(args)
     try:
-        value = _limited(function, args, seconds)
+        value = _limited(function, copy.deepcopy(args), seconds)  # a function that edits its input edits a copy
     except _StillRunning:
         raise WrongAnswer(what, f"your function was still running after {seconds:g} s: "
                                 "is there a loop that never ends?") from None
@@ -736,13 +740,13 @@ def _transforms_close(a, e, size, tol=RTOL):
 def _inverse_hint(arr, A):
     """Name the slip in an A⁻¹: a last row, Aᵀ, A itself, R for Rᵀ, a translation −o or −Ro."""
     R, o = A[:3, :3], A[:3, 3]
-    size = max(float(np.max(np.abs(o))), 1.0)
-    if not np.all(_close(arr[3], [0.0, 0.0, 0.0, 1.0], 1.0)):
-        return f"the last row of a homogeneous transformation is [0, 0, 0, 1]; yours is {np.round(arr[3], 4).tolist()}"
+    size = _size(o, None)
     if _transforms_close(arr, A.T, size):
         return "that is Aᵀ: a homogeneous transformation is not orthogonal, A⁻¹ ≠ Aᵀ"
     if _transforms_close(arr, A, size):
         return "that is A itself: A⁻¹ = [[Rᵀ, −Rᵀo], [0ᵀ, 1]]"
+    if not np.all(_close(arr[3], [0.0, 0.0, 0.0, 1.0], 1.0)):
+        return f"the last row of a homogeneous transformation is [0, 0, 0, 1]; yours is {np.round(arr[3], 4).tolist()}"
     rot, t = arr[:3, :3], arr[:3, 3]
     if np.all(_close(rot, R, 1.0)) and not np.all(_close(R, R.T, 1.0)):
         return "the rotation part is R; A⁻¹ has Rᵀ there (and −Rᵀo beside it)"
@@ -750,7 +754,10 @@ def _inverse_hint(arr, A):
         for value, text in ((-o, "−o"), (-R @ o, "−R o"), (R.T @ o, "+Rᵀo"), (o, "o")):
             if np.all(_close(t, value, size)):
                 return f"the rotation part Rᵀ is right; the translation is −Rᵀo, not {text}"
-        return "the rotation part Rᵀ is right; check the translation −Rᵀo"
+        try:
+            _judge(t, -R.T @ o, "t")
+        except WrongAnswer as wrong:
+            return f"the rotation part Rᵀ is right; the translation −Rᵀo is not: {wrong.why}"
     return None
 
 
@@ -772,7 +779,7 @@ def homogeneous_inverse(A, answer):
     arr = _numbers(answer, (4, 4), what)
     A = transforms.check(A)
     expected = transforms.inverse(A)
-    if _transforms_close(arr, expected, max(float(np.max(np.abs(A[:3, 3]))), 1.0)):
+    if _transforms_close(arr, expected, _size(expected[:3, 3], None)):
         return _right(what)
     hint = _inverse_hint(arr, A)
     if hint:
@@ -883,7 +890,7 @@ def _z_screw_text(B):
 
 def _dh_fix(links, reference, q, freedoms):
     """'check α_2 (row 2)' when setting that one field to the reference's value makes the table right, else None."""
-    for i, (mine, ref) in enumerate(zip(links, reference.links)):
+    for i, (mine, ref) in enumerate(zip(links, reference.links, strict=True)):
         for field, symbol in _FIELDS:
             if np.isclose(getattr(mine, field), getattr(ref, field)):
                 continue
@@ -936,7 +943,8 @@ def dh_table(rows, robot, samples=20, *, free_base=False, free_tool=False, free_
     free_base : bool
         Frame 0 may be turned about z_0 and moved along it (the choice of x_0 and of the origin on z_0).
     free_tool : bool
-        Frame n may be any frame fixed to the last link.
+        Frame n may be any frame fixed to the last link (its origin too: only where the exercise does not fix
+        the end-effector point).
     free_joint_signs : bool
         Each joint variable may count the other way (z_{i-1} pointing the other way).
 
@@ -949,7 +957,7 @@ def dh_table(rows, robot, samples=20, *, free_base=False, free_tool=False, free_
     what = "the DH table"
     reference = robots.load(robot) if isinstance(robot, str) else robot
     links = _dh_links(rows, reference.n, what)
-    for i, (mine, ref) in enumerate(zip(links, reference.links), 1):
+    for i, (mine, ref) in enumerate(zip(links, reference.links, strict=True), 1):
         if mine.joint != ref.joint:
             kinds = {"R": "revolute ('R')", "P": "prismatic ('P')"}
             raise WrongAnswer(what, f"joint {i} is {kinds[ref.joint]}; yours is {kinds[mine.joint]}")

@@ -191,7 +191,8 @@ def _planar(arm, p, solver, n):
         p = np.r_[p, arm.base[2, 3] + z]
     p = _in_base(arm, p)
     if not np.isclose(p[2], z, atol=1e-9):
-        raise ValueError(f"{arm.label} moves in the plane z = {z:.4g}; the target has z = {p[2]:.4g}")
+        raise ValueError(f"p must lie in the plane of motion: {arm.label} moves in the plane z = {z:.4g}; the "
+                         f"target has z = {p[2]:.4g}")
     return p[0], p[1]
 
 

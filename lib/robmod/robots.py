@@ -75,6 +75,8 @@ def evaluate(expr, names):
     if isinstance(expr, bool) or not isinstance(expr, (int, float, str)):
         raise ValueError(f"expected a number or an expression string; got {expr!r:.80}")
     if not isinstance(expr, str):
+        if not math.isfinite(expr):
+            raise ValueError(f"must be a finite number; got {expr}")
         try:
             return _bounded(expr, expr)
         except OverflowError:
@@ -180,6 +182,8 @@ RESERVED_NAMES = ("pi", "sin", "cos", "sqrt") + tuple(f"q{i}" for i in range(10)
 
 def symbol_name(name):
     """The name a parameter has as a symbol: 'a2' and 'a_2' both → 'a_2', so sympy prints the slides' a₂."""
+    if not isinstance(name, str):
+        raise TypeError(f"name must be a parameter's name (a str); got {type(name).__name__} {name!r:.40}")
     m = _NUMBERED.match(name)
     return f"{m.group(1)}_{m.group(2)}" if m else name
 
@@ -222,9 +226,12 @@ def parameters(spec, overrides):
     for key, value in overrides.items():
         if isinstance(value, bool) or not isinstance(value, (int, float, np.floating, np.integer)):
             raise ValueError(f"parameter {key!r} must be a number; got {value!r:.60}")
-        if not math.isfinite(float(value)):
-            raise ValueError(f"parameter {key!r} must be finite; got {float(value)}")
-        values[key] = float(value)
+        try:
+            values[key] = float(value)
+        except OverflowError:  # an int beyond 1.8e308
+            values[key] = math.inf
+        if not math.isfinite(values[key]):
+            raise ValueError(f"parameter {key!r} must be finite; got {value:.6g}")
     return values
 
 

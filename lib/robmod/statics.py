@@ -10,7 +10,12 @@ import numpy as np
 from numpy.typing import ArrayLike
 
 from . import differential as dk
-from ._checks import broadcast, number, vectors
+from ._checks import broadcast, magnitude, number, vectors
+
+
+def _jacobian(J):
+    """J as a finite real (..., m, n) array whose entries an SVD can take (checked before any LAPACK call)."""
+    return magnitude(dk.jacobian_matrix(J), "J")
 
 
 def joint_torques(J: ArrayLike, gamma: ArrayLike) -> np.ndarray:
@@ -33,7 +38,7 @@ def joint_torques(J: ArrayLike, gamma: ArrayLike) -> np.ndarray:
     ValueError
         When J or gamma is not finite and real, their shapes do not match, or their batches do not broadcast.
     """
-    J = dk.jacobian_matrix(J)
+    J = _jacobian(J)
     gamma = vectors(gamma, J.shape[-2], "γ", f"γ must have {J.shape[-2]} components to match J of shape {J.shape}; "
                                             f"got {np.shape(gamma)}")
     broadcast(("J", J[..., 0]), ("γ", gamma))
@@ -60,7 +65,7 @@ def unbalanced_forces(J: ArrayLike, tol: float = dk.RANK_TOL) -> np.ndarray:
     ValueError
         When J is not one finite real matrix, or tol is not positive.
     """
-    J = dk.jacobian_matrix(J)
+    J = _jacobian(J)
     if J.ndim != 2:
         raise ValueError(f"J must be one matrix of shape (m, n); got shape {J.shape}")
     return dk.null_space(J.T, number(tol, "tol", positive=True))
@@ -87,12 +92,12 @@ def force_ellipsoid(J: ArrayLike) -> tuple[np.ndarray, np.ndarray]:
     Raises
     ------
     ValueError
-        When J is not finite and real (checked before any SVD).
+        When J is not finite and real, or has entries beyond 1e150 (checked before any SVD).
 
     >>> U, lengths = force_ellipsoid(np.diag([2.0, 0.5]))
     >>> lengths
     array([0.5, 2. ])
     """
-    U, s = dk.velocity_ellipsoid(dk.jacobian_matrix(J))
+    U, s = dk.velocity_ellipsoid(_jacobian(J))
     zero = s <= dk.RANK_TOL * np.maximum(s[..., :1], 1.0)  # a singular direction: any force there costs no torque
     return U, np.where(zero, np.inf, 1.0 / np.where(zero, 1.0, s))

@@ -99,7 +99,7 @@ def skew(w):
 
 
 def dh_matrix(a, alpha, d, theta):
-    """A_i^{i-1} = Rot_z(ϑ) Trans_z(d) Trans_x(a) Rot_x(α), eq. (2.52), as a sympy Matrix (:func:`robmod.arm.dh_matrix`)."""
+    """A_i^{i-1} = Rot_z(ϑ) Trans_z(d) Trans_x(a) Rot_x(α), eq. (2.52), in sympy (:func:`robmod.arm.dh_matrix`)."""
     return sp.Matrix(dh_rows(a, d, sp.cos(theta), sp.sin(theta), sp.cos(alpha), sp.sin(alpha)))
 
 

@@ -1,0 +1,689 @@
+"""Issue 11, "a test suite that keeps it so": every public function of every module, given a bad argument, either
+refuses it (ValueError, TypeError or SingularityError, with a message that names the argument) or returns a finite
+result. Nothing returns nan or inf silently, nothing raises another exception, nothing hangs.
+
+Each public callable has a valid call in ``CASES``; hypothesis replaces one argument at a time by a value of one
+class of bad input (``CLASSES``): the wrong type, the wrong shape, nan, inf, complex, empty, 0-d, bool, huge, or a
+wrong joint count. ``test_every_public_function_has_a_case`` keeps the list complete. Every call runs under
+``signal.setitimer`` (which interrupts Python code) and a ``faulthandler`` watchdog (which ends the process with a
+traceback if C code such as LAPACK hangs, instead of hanging the run for good).
+
+The tally (inputs tried per class, and how each ended) is written to ``build/trust_tally.json`` and printed with
+``-s``. Cases that still fail in modules being reworked by their owners are ``xfail(strict=True)``, with the reason.
+"""
+
+import collections
+import dataclasses
+import faulthandler
+import importlib
+import inspect
+import json
+import math
+import re
+import signal
+import subprocess
+import sys
+import textwrap
+import warnings
+from pathlib import Path
+
+import matplotlib.pyplot as plt
+import numpy as np
+import pytest
+from hypothesis import HealthCheck, Phase, given, settings
+from hypothesis import strategies as st
+
+import robmod
+from robmod import (arm, clik, differential, dynamics, exercises, ik, objectives, orientation, plot, robots,
+                    statics, symbolic, trajectory, transforms)
+from robmod.errors import SingularityError
+
+CLASSES = ("wrong type", "wrong shape", "nan", "inf", "complex", "empty", "0-d", "bool", "huge", "wrong joint count")
+SECONDS = 20.0  # a call taking longer is a hang (Python code is interrupted)
+WATCHDOG = 120.0  # … and if C code hangs, the process ends with a traceback after this
+TALLY = collections.defaultdict(collections.Counter)  # class → outcome → count
+FAILURES = collections.defaultdict(list)  # case → outcomes that break the contract
+ROOT = Path(__file__).resolve().parents[1]
+
+
+# ---------------------------------------------------------------------------------------------------------------
+# Valid calls
+
+
+class Lazy:
+    """A valid argument made on first use (an arm, a model, a CLIK result), then reused."""
+
+    def __init__(self, make):
+        self.make, self.value, self.made = make, None, False
+
+    def get(self):
+        if not self.made:
+            self.value, self.made = self.make(), True
+        return self.value
+
+
+def value_of(v):
+    return v.get() if isinstance(v, Lazy) else v
+
+
+ARM2 = Lazy(lambda: robots.load("two_link_planar"))
+ARM3 = Lazy(lambda: robots.load("three_link_planar"))
+ANTHRO = Lazy(lambda: robots.load("anthropomorphic"))
+WRIST = Lazy(lambda: robots.load("spherical_wrist"))
+SIX = Lazy(lambda: robots.load("anthropomorphic_spherical_wrist"))
+SCARA = Lazy(lambda: robots.load("scara"))
+SPHERICAL = Lazy(lambda: robots.load("spherical"))
+MODEL = Lazy(lambda: dynamics.lagrange(ARM2.get()))
+PHYS = Lazy(lambda: dynamics.physical(ARM2.get()))
+J2 = Lazy(lambda: ARM2.get().jacobian([0.3, 0.9])[:2])
+J36 = Lazy(lambda: SIX.get().jacobian([0.1, 0.4, -0.3, 0.2, 0.5, 0.1])[:3])  # 3 × 6: an inf here hangs LAPACK's SVD
+J33 = Lazy(lambda: differential.task_jacobian(ARM3.get().jacobian([0.2, 0.5, -0.7]), "planar_pose"))
+R = Lazy(lambda: orientation.rpy_to_rot([0.1, 0.2, 0.3]))
+T4 = Lazy(lambda: transforms.homogeneous(R.get(), [0.1, 0.2, 0.3]))
+LAW = Lazy(lambda: trajectory.sinusoidal(1.0, 0.1))
+REF = Lazy(lambda: trajectory.constant([1.2, 0.5]))
+SOLS = Lazy(lambda: ik.two_link_planar(ARM2.get(), [1.0, 1.0]))
+RESULT = Lazy(lambda: clik.simulate(ARM2.get(), REF.get(), [0.3, 0.9], task="planar_position", K=50, T=0.05,
+                                    dt=1e-2))
+EXPR = Lazy(lambda: symbolic.fkine(ARM2.get())[0, 3])
+QTRAJ = Lazy(lambda: np.linspace([0.0, 0.5], [0.5, 1.0], 5))
+
+
+@dataclasses.dataclass
+class Case:
+    """A valid call of one public callable: ``target`` (a callable, or a factory of one), its arguments by name."""
+
+    target: object
+    args: dict
+    names: dict = dataclasses.field(default_factory=dict)  # argument → extra names a message may use for it
+    kinds: dict = dataclasses.field(default_factory=dict)  # argument → kind, where the value does not tell it
+    joints: tuple = ()  # arguments holding joint values (their last axis is n)
+    verdicts: tuple = ()  # arguments of an exercise checker: a WrongAnswer/NotAnswered verdict is the right refusal
+    fixed: tuple = ()  # arguments not varied
+    factory: bool = False  # target() gives the callable (a method of a made object, a returned function)
+    examples: int = 6  # hypothesis examples per class
+
+
+def C(target, names=None, kinds=None, joints=(), verdicts=(), fixed=(), factory=False, examples=6, **args):
+    return Case(target, args, names or {}, kinds or {}, tuple(joints), tuple(verdicts), tuple(fixed), factory, examples)
+
+
+def M(obj, method, **kw):
+    """A case for a method of a made object."""
+    return C(lambda: getattr(value_of(obj), method), factory=True, **kw)
+
+
+Q2, Q3, Q6 = [0.3, 0.9], [0.2, 0.5, -0.7], [0.1, 0.4, -0.3, 0.2, 0.5, 0.1]
+
+CASES = {
+    # arm (lead)
+    "arm.dh_matrix": C(arm.dh_matrix, a=1.0, d=0.0, c_theta=1.0, s_theta=0.0, c_alpha=1.0, s_alpha=0.0),
+    "arm.cross": C(arm.cross, u=np.array([1.0, 0, 0]), v=np.array([0, 1.0, 0])),
+    "arm.jacobian_column": C(arm.jacobian_column, revolute=True, z=np.array([0, 0, 1.0]), p=np.array([1.0, 0, 0]),
+                             p_prev=np.zeros(3), kinds={"revolute": "flag"}),
+    "arm.Link": C(arm.Link, a=0.5, alpha=0.0, d=0.1, theta=0.0, joint="R", qlim=(-1.0, 1.0)),
+    "arm.SerialArm": C(arm.SerialArm, links=Lazy(lambda: [arm.Link(a=1.0), arm.Link(a=0.5)]), base=np.eye(4),
+                       tool=np.eye(4), name="x", first_joint=1, kinds={"links": "object", "first_joint": "count"}),
+    "arm.SerialArm.check_q": M(ARM3, "check_q", q=Q3, joints=("q",)),
+    "arm.SerialArm.with_base": M(ARM3, "with_base", base=T4),
+    "arm.SerialArm.with_tool": M(ARM3, "with_tool", tool=T4),
+    "arm.SerialArm.with_parameters": M(ARM3, "with_parameters", a1=0.4),
+    "arm.SerialArm.dh_matrices": M(ARM3, "dh_matrices", q=Q3, joints=("q",)),
+    "arm.SerialArm.fkine_all": M(ARM3, "fkine_all", q=Q3, joints=("q",)),
+    "arm.SerialArm.fkine": M(ARM3, "fkine", q=Q3, joints=("q",)),
+    "arm.SerialArm.jacobian": M(SIX, "jacobian", q=Q6, frame="base", joints=("q",)),
+    "arm.SerialArm.points": M(ARM3, "points", q=Q3, joints=("q",)),
+    "arm.SerialArm.skeleton": M(ARM3, "skeleton", q=Q3, joints=("q",)),
+    "arm.SerialArm.random_q": M(ARM3, "random_q", size=4, seed=1, kinds={"size": "count", "seed": "count"}),
+    "arm.SerialArm.file_table": M(ARM3, "file_table", key="links"),
+    "arm.SerialArm.joint_ranges": M(ARM3, "joint_ranges"),
+    "arm.SerialArm.reach": M(ARM3, "reach"),
+    "arm.SerialArm.compiled": M(ARM2, "compiled"),
+    # clik (lead)
+    "clik.angle_axis_error": C(clik.angle_axis_error, R_e=R, R_d=np.eye(3)),
+    "clik.quaternion_error": C(clik.quaternion_error, R_e=R, R_d=np.eye(3)),
+    "clik.nearest_euler_zyz": C(clik.nearest_euler_zyz, R=R, phi_ref=[0.1, 0.2, 0.3]),
+    "clik.Task": C(clik.Task, name="pose", orientation_error="quaternion"),
+    "clik.Result.summary": M(RESULT, "summary"),
+    "clik.simulate": C(clik.simulate, arm=ARM2, ref=REF, q0=Q2, scheme="inverse", task="planar_position", K=50.0,
+                       T=0.05, dt=1e-2, joints=("q0",), examples=4),
+    # differential (lead)
+    "differential.jacobian_matrix": C(differential.jacobian_matrix, J=J36, name="J"),
+    "differential.conditioning": C(differential.conditioning, ratio=0.5, what="J⁻¹", where=""),
+    "differential.task_jacobian": C(differential.task_jacobian, J=Lazy(lambda: SIX.get().jacobian(Q6)), task="pose"),
+    "differential.numerical_jacobian": C(differential.numerical_jacobian, arm=ARM3, q=Q3, h=1e-6, joints=("q",)),
+    "differential.T_euler": C(differential.T_euler, phi=[0.1, 0.5, 0.3], representation="euler_zyz"),
+    "differential.T_A": C(differential.T_A, phi=[0.1, 0.5, 0.3], representation="euler_zyz"),
+    "differential.euler_angles": C(differential.euler_angles, R=R, representation="euler_zyz", branch="positive"),
+    "differential.analytical_jacobian": C(differential.analytical_jacobian, arm=SIX, q=Q6, representation="euler_zyz",
+                                          branch="positive", joints=("q",)),
+    "differential.singular_values": C(differential.singular_values, J=J36),
+    "differential.rank": C(differential.rank, J=J36),
+    "differential.range_space": C(differential.range_space, J=J36),
+    "differential.null_space": C(differential.null_space, J=J36),
+    "differential.manipulability": C(differential.manipulability, J=J36),
+    "differential.velocity_ellipsoid": C(differential.velocity_ellipsoid, J=J36),
+    "differential.inverse": C(differential.inverse, J=J33),
+    "differential.pinv": C(differential.pinv, J=J36),
+    "differential.dls": C(differential.dls, J=J36, k=0.1),
+    "differential.null_projector": C(differential.null_projector, J=J36),
+    "differential.singularities": C(differential.singularities, arm=ARM2, q=Q2, tol=1e-6, joints=("q",)),
+    "differential.task_of": C(differential.task_of, arm=ARM2),
+    # dynamics
+    "dynamics.physical": C(dynamics.physical, arm=ARM2),
+    "dynamics.physical_symbols": C(dynamics.physical_symbols, arm=ARM2, examples=3),
+    "dynamics.dynamic_parameters": C(dynamics.dynamic_parameters, phys=PHYS),
+    "dynamics.Model": C(dynamics.Model, arm=ARM2, derivation=Lazy(lambda: MODEL.get().symbolic), phys=PHYS,
+                        examples=3),
+    "dynamics.Model.with_parameters": M(MODEL, "with_parameters", ml2=60.0, examples=3),
+    "dynamics.Model.in_physical_symbols": M(MODEL, "in_physical_symbols", expr=Lazy(lambda: MODEL.get().symbolic.g),
+                                            examples=3),
+    "dynamics.Model.B": M(MODEL, "B", q=Q2, joints=("q",)),
+    "dynamics.Model.C": M(MODEL, "C", q=Q2, qd=[0.1, -0.2], joints=("q", "qd")),
+    "dynamics.Model.g": M(MODEL, "g", q=Q2, joints=("q",)),
+    "dynamics.Model.friction": M(MODEL, "friction", qd=[0.1, -0.2], joints=("qd",)),
+    "dynamics.Model.regressor": M(MODEL, "regressor", q=Q2, qd=[0.1, -0.2], qdd=[0.3, 0.1], joints=("q", "qd", "qdd")),
+    "dynamics.Model.inverse": M(MODEL, "inverse", q=Q2, qd=[0.1, -0.2], qdd=[0.3, 0.1], he=np.ones(6),
+                                joints=("q", "qd", "qdd")),
+    "dynamics.Model.contact": M(MODEL, "contact", q=Q2, he=np.ones(6), joints=("q",)),
+    "dynamics.Model.forward": M(MODEL, "forward", q=Q2, qd=[0.1, -0.2], tau=[1.0, 2.0], he=np.ones(6),
+                                joints=("q", "qd", "tau")),
+    "dynamics.Model.kinetic_energy": M(MODEL, "kinetic_energy", q=Q2, qd=[0.1, -0.2], joints=("q", "qd")),
+    "dynamics.Model.potential_energy": M(MODEL, "potential_energy", q=Q2, joints=("q",)),
+    "dynamics.lagrange": C(dynamics.lagrange, arm=Lazy(lambda: robots.load("pendulum")), examples=3),
+    "dynamics.integrate": C(dynamics.integrate, model=MODEL, q0=Q2, qd0=[0.0, 0.0], T=0.02, dt=1e-2,
+                            tau=np.array([1.0, 0.5]), method="rk4", he=np.ones(6), joints=("q0", "qd0", "tau"),
+                            names={"T": ("T/dt",), "dt": ("T/dt",)}, examples=4),
+    "dynamics.newton_euler": C(dynamics.newton_euler, arm=ARM2, q=Q2, qd=[0.1, -0.2], qdd=[0.3, 0.1], phys=PHYS,
+                               he=np.ones(6), joints=("q", "qd", "qdd")),
+    # exercises (their checkers answer a bad answer with a verdict)
+    "exercises.demo": C(exercises.demo, checker=exercises.matrix, answer=[1.0, 2.0], expected=[1.0, 2.0],
+                        verdicts=("answer",), fixed=("checker",)),
+    "exercises.matrix": C(exercises.matrix, answer=[1.0, 2.0], expected=[1.0, 2.0], what="q", verdicts=("answer",)),
+    "exercises.rotation_matrix": C(exercises.rotation_matrix, answer=R, expected=R, what="R", verdicts=("answer",)),
+    "exercises.elementary_rotation": C(exercises.elementary_rotation, function=orientation.rotz, axis="z",
+                                       verdicts=("function",), examples=3),
+    "exercises.euler_zyz": C(exercises.euler_zyz, R=R, answer=Lazy(lambda: orientation.rot_to_euler_zyz(R.get())),
+                             verdicts=("answer",)),
+    "exercises.quaternion": C(exercises.quaternion, R=R, answer=Lazy(lambda: orientation.rot_to_quat(R.get())),
+                              verdicts=("answer",)),
+    "exercises.angle_axis": C(exercises.angle_axis, R=R, theta=Lazy(lambda: orientation.rot_to_angle_axis(R.get())[0]),
+                              r=Lazy(lambda: orientation.rot_to_angle_axis(R.get())[1]), verdicts=("theta", "r")),
+    "exercises.homogeneous_inverse": C(exercises.homogeneous_inverse, A=T4, answer=Lazy(lambda: transforms.inverse(
+        T4.get())), verdicts=("answer",)),
+    "exercises.dh_table": C(exercises.dh_table, rows=[{"a": 1.0, "alpha": 0.0, "d": 0.0, "theta": 0.0, "joint": "R"},
+                                                      {"a": 1.0, "alpha": 0.0, "d": 0.0, "theta": 0.0, "joint": "R"}],
+                            robot=ARM2, samples=5, verdicts=("rows",), kinds={"rows": "object", "samples": "count"},
+                            examples=3),
+    "exercises.joint_torques": C(exercises.joint_torques, tau=Lazy(lambda: J2.get().T @ [1.0, 2.0]), J=J2,
+                                 gamma=[1.0, 2.0], verdicts=("tau",)),
+    "exercises.clik_gain": C(exercises.clik_gain, K=np.diag([50.0, 50.0]), m=2, verdicts=("K",), kinds={"m": "count"}),
+    "exercises.clik_error": C(exercises.clik_error, answer=1.0, errors=[1.0, 0.5, 0.1], verdicts=("answer",)),
+    "exercises.algorithm": C(exercises.algorithm, function=orientation.rotz, reference=orientation.rotz,
+                             inputs=[(0.1,), (0.2,)], verdicts=("function",), kinds={"inputs": "object"}, examples=3),
+    "exercises.prediction": C(exercises.prediction, answer="a", actual="a", options={"a": "up", "b": "down"},
+                              verdicts=("answer",), kinds={"options": "object"}),
+    # ik
+    "ik.equivalent": C(ik.equivalent, arm=ARM2, q1=Q2, q2=[0.3 + 2 * np.pi, 0.9], tol=1e-9, joints=("q1", "q2")),
+    "ik.within_limits": C(ik.within_limits, arm=ARM2, sols=SOLS),
+    "ik.two_link_planar": C(ik.two_link_planar, arm=ARM2, p=[1.0, 1.0], limits=False),
+    "ik.three_link_planar": C(ik.three_link_planar, arm=ARM3, x=[0.8, 0.6, 0.3], limits=False,
+                              names={"x": ("x = [p_x, p_y, φ]",)}),
+    "ik.anthropomorphic": C(ik.anthropomorphic, arm=ANTHRO, p=[0.5, 0.3, 0.4], limits=False),
+    "ik.spherical_wrist": C(ik.spherical_wrist, arm=WRIST, R=R, limits=False),
+    "ik.anthropomorphic_spherical_wrist": C(ik.anthropomorphic_spherical_wrist, arm=SIX,
+                                            T=Lazy(lambda: SIX.get().fkine(Q6)), limits=False),
+    "ik.scara": C(ik.scara, arm=SCARA, p=Lazy(lambda: SCARA.get().fkine([0.3, 0.4, 0.1, 0.2])[:3, 3]), phi=0.5,
+                  limits=False),
+    "ik.spherical": C(ik.spherical, arm=SPHERICAL, p=[0.3, 0.2, 0.5], limits=False),
+    # objectives (lead)
+    "objectives.numeric_gradient": C(objectives.numeric_gradient, objective=Lazy(lambda: objectives.manipulability(
+        ARM3.get())), q=Q3, h=1e-6, joints=("q",)),
+    "objectives.manipulability": C(objectives.manipulability, arm=ARM3, task="planar_position"),
+    "objectives.manipulability(arm).value": C(lambda: objectives.manipulability(ARM3.get()).value, factory=True, q=Q3,
+                                              joints=("q",)),
+    "objectives.manipulability(arm).gradient": C(lambda: objectives.manipulability(ARM3.get()).gradient, factory=True,
+                                                 q=Q3, joints=("q",)),
+    "objectives.sines_squared": C(objectives.sines_squared, arm=ARM3, joints=(2, 3), kinds={"joints": "object"}),
+    "objectives.joint_limits": C(objectives.joint_limits, arm=ARM3),
+    "objectives.joint_limits(arm).gradient": C(lambda: objectives.joint_limits(ARM3.get()).gradient, factory=True,
+                                               q=Q3, joints=("q",)),
+    "objectives.obstacle": C(objectives.obstacle, arm=ARM3, center=[0.5, 0.5], radius=0.1),
+    "objectives.obstacle(arm).value": C(lambda: objectives.obstacle(ARM3.get(), [0.5, 0.5], 0.1).value, factory=True,
+                                        q=Q3, joints=("q",)),
+    # orientation
+    "orientation.rotx": C(orientation.rotx, angle=0.3),
+    "orientation.roty": C(orientation.roty, angle=[0.3, 0.4]),
+    "orientation.rotz": C(orientation.rotz, angle=0.3),
+    "orientation.random_rotations": C(orientation.random_rotations, size=3, seed=1,
+                                      kinds={"size": "count", "seed": "count"}),
+    "orientation.skew": C(orientation.skew, w=[0.1, 0.2, 0.3]),
+    "orientation.unskew": C(orientation.unskew, S=Lazy(lambda: orientation.skew([0.1, 0.2, 0.3])), tol=1e-9),
+    "orientation.is_rotation": C(orientation.is_rotation, R=R, tol=1e-6),
+    "orientation.product": C(orientation.product, mats=Lazy(lambda: [R.get(), R.get().T]), frame="current",
+                             kinds={"mats": "object"}),
+    "orientation.compose": C(lambda R1, R2, frame="current": orientation.compose(R1, R2, frame=frame), R1=R,
+                             R2=np.eye(3), frame="fixed"),
+    "orientation.wrap": C(orientation.wrap, angle=[4.0, -4.0]),
+    "orientation.euler_zyz_to_rot": C(orientation.euler_zyz_to_rot, phi=[0.1, 0.2, 0.3]),
+    "orientation.rot_to_euler_zyz": C(orientation.rot_to_euler_zyz, R=R, branch="negative"),
+    "orientation.rpy_to_rot": C(orientation.rpy_to_rot, phi=[0.1, 0.2, 0.3]),
+    "orientation.rot_to_rpy": C(orientation.rot_to_rpy, R=R, branch="positive"),
+    "orientation.angle_axis_to_rot": C(orientation.angle_axis_to_rot, theta=0.4, r=[0.0, 0.6, 0.8]),
+    "orientation.rot_to_angle_axis": C(orientation.rot_to_angle_axis, R=R),
+    "orientation.angle_axis_to_quat": C(orientation.angle_axis_to_quat, theta=0.4, r=[0.0, 0.6, 0.8]),
+    "orientation.quat_to_rot": C(orientation.quat_to_rot, Q=[0.5, 0.5, 0.5, 0.5]),
+    "orientation.rot_to_quat": C(orientation.rot_to_quat, R=R),
+    "orientation.zyz_unchecked": C(orientation.zyz_unchecked, R=R, fixed=("R",), branch="positive"),
+    "orientation.quat_unchecked": C(orientation.quat_unchecked, R=R, fixed=("R",)),
+    "orientation.quat_mul": C(orientation.quat_mul, Q1=[0.5, 0.5, 0.5, 0.5], Q2=[1.0, 0, 0, 0]),
+    "orientation.quat_inv": C(orientation.quat_inv, Q=[0.5, 0.5, 0.5, 0.5]),
+    # peers (lead)
+    "peers.pinocchio_model": C(lambda arm, with_dynamics=None: importlib.import_module("robmod.peers").pinocchio_model(
+        arm, with_dynamics), arm=ARM2, with_dynamics=True, kinds={"with_dynamics": "flag"}, examples=3),
+    # plot
+    "plot.axes": C(plot.axes, dim=2, figsize=(3.0, 3.0), kinds={"dim": "count"}, examples=3),
+    "plot.frame": C(plot.frame, T=T4, scale=0.1, label="A", dim=3, kinds={"dim": "count"}, examples=3),
+    "plot.arm": C(plot.arm, robot=ARM3, q=Q3, frames=True, joints=("q",), examples=3),
+    "plot.solutions": C(plot.solutions, robot=ARM2, sols=SOLS, examples=3),
+    "plot.workspace": C(plot.workspace, robot=ARM2, samples=100, seed=0, kinds={"samples": "count", "seed": "count"},
+                        examples=3),
+    "plot.rotation": C(plot.rotation, R=R, label="R", examples=3),
+    "plot.ellipse": C(plot.ellipse, center=[0.0, 0.0, 0.0], U=np.eye(2), lengths=[1.0, 0.5], examples=3),
+    "plot.velocity_ellipse": C(plot.velocity_ellipse, robot=ARM2, q=Q2, scale=0.3, force=True, joints=("q",),
+                               examples=3),
+    "plot.clik_report": C(plot.clik_report, res=RESULT, arm=ARM2, examples=3),
+    "plot.clik_compare": C(plot.clik_compare, results=Lazy(lambda: [RESULT.get()]), labels=["a"],
+                           quantity="position_error", kinds={"results": "object", "labels": "object"}, examples=3),
+    "plot.animate": C(plot.animate, robot=ARM2, q=QTRAJ, frames=3, kinds={"frames": "count"}, joints=("q",),
+                      examples=3),
+    # robots
+    "robots.evaluate": C(robots.evaluate, expr="a1/2 + pi", names={"a1": 1.0, "pi": math.pi},
+                         kinds={"expr": "object", "names": "object"}),
+    "robots.names": C(robots.names),
+    "robots.path_of": C(robots.path_of, name="two_link_planar"),
+    "robots.read": C(robots.read, name="two_link_planar"),
+    "robots.symbol_name": C(robots.symbol_name, name="a2"),
+    "robots.parameters": C(robots.parameters, spec=Lazy(lambda: robots.read("two_link_planar")), overrides={"a1": 0.5},
+                           kinds={"spec": "object", "overrides": "object"}),
+    "robots.link_rows": C(robots.link_rows, spec=Lazy(lambda: robots.read("two_link_planar")), kinds={"spec": "object"}),
+    "robots.load": C(robots.load, name="two_link_planar", a1=0.5),
+    # statics
+    "statics.joint_torques": C(statics.joint_torques, J=J2, gamma=[1.0, 2.0], names={"gamma": ("γ",)}),
+    "statics.unbalanced_forces": C(statics.unbalanced_forces, J=J36, tol=1e-10),
+    "statics.force_ellipsoid": C(statics.force_ellipsoid, J=J36),
+    # symbolic (lead)
+    "symbolic.parameter_symbols": C(symbolic.parameter_symbols, arm=ARM2, examples=3),
+    "symbolic.parameter_values": C(symbolic.parameter_values, arm=ARM2, examples=3),
+    "symbolic.joint_symbols": C(symbolic.joint_symbols, arm=ARM2, examples=3),
+    "symbolic.base": C(symbolic.base, arm=ARM2, examples=3),
+    "symbolic.tool": C(symbolic.tool, arm=ARM2, examples=3),
+    "symbolic.rotx": C(symbolic.rotx, a=0.3, examples=3),
+    "symbolic.roty": C(symbolic.roty, a=0.3, examples=3),
+    "symbolic.rotz": C(symbolic.rotz, a=0.3, examples=3),
+    "symbolic.skew": C(symbolic.skew, w=[1, 2, 3], examples=3),
+    "symbolic.dh_matrix": C(symbolic.dh_matrix, a=1, alpha=0, d=0, theta=0, examples=3),
+    "symbolic.dh_matrices": C(symbolic.dh_matrices, arm=ARM2, examples=3),
+    "symbolic.simplify": C(symbolic.simplify, M=Lazy(lambda: symbolic.fkine(ARM2.get())), kinds={"M": "object"},
+                           examples=3),
+    "symbolic.frames": C(symbolic.frames, arm=ARM2, base=True, examples=3),
+    "symbolic.fkine": C(symbolic.fkine, arm=ARM2, base=True, tool=True, examples=3),
+    "symbolic.jacobian": C(symbolic.jacobian, arm=ARM2, examples=3),
+    "symbolic.CompiledKinematics": C(symbolic.CompiledKinematics, arm=ARM2, examples=3),
+    "symbolic.compact": C(symbolic.compact, expr=EXPR, arm=ARM2, kinds={"expr": "object"}, examples=3),
+    "symbolic.from_compact": C(symbolic.from_compact, expr=Lazy(lambda: symbolic.compact(EXPR.get())),
+                               kinds={"expr": "object"}, examples=3),
+    "symbolic.equal": C(symbolic.equal, A=EXPR, B=EXPR, kinds={"A": "object", "B": "object"}, examples=3),
+    "symbolic.latex": C(symbolic.latex, expr=EXPR, kinds={"expr": "object"}, examples=3),
+    "symbolic.show": C(symbolic.show, name="p_x", expr=EXPR, kinds={"expr": "object"}, examples=3),
+    "symbolic.numeric": C(symbolic.numeric, expr=EXPR, arm=ARM2, q=Q2, kinds={"expr": "object"}, joints=("q",),
+                          examples=3),
+    # trajectory
+    "trajectory.sinusoidal": C(trajectory.sinusoidal, L=1.0, T=2.0),
+    "trajectory.cubic": C(trajectory.cubic, L=1.0, T=2.0),
+    "trajectory.quintic": C(trajectory.quintic, L=1.0, T=2.0),
+    "trajectory.trapezoidal": C(trajectory.trapezoidal, L=1.0, T=2.0, vmax=0.75),
+    "trajectory.sinusoidal(L, T).s": C(lambda: trajectory.sinusoidal(1.0, 2.0).s, factory=True, t=[0.0, 0.5, 1.0]),
+    "trajectory.quintic(L, T).sddot": C(lambda: trajectory.quintic(1.0, 2.0).sddot, factory=True, t=0.5),
+    "trajectory.trapezoidal(L, T).sdot": C(lambda: trajectory.trapezoidal(1.0, 2.0).sdot, factory=True, t=[0.1, 1.9]),
+    "trajectory.Timing": C(trajectory.Timing, s=np.sin, sdot=np.cos, sddot=np.sin, L=1.0, T=1.0),
+    "trajectory.Reference": C(trajectory.Reference, x=np.sin, xdot=np.cos, xddot=np.sin),
+    "trajectory.Reference.components": M(Lazy(lambda: trajectory.constant([1.0, 2.0, 3.0])), "components", index=1,
+                                         kinds={"index": "count"}),
+    "trajectory.Reference.sample": M(Lazy(lambda: trajectory.segment([0.0, 0.0], [1.0, 1.0], LAW.get())), "sample",
+                                     t=[0.0, 0.05, 0.1]),
+    "trajectory.constant": C(trajectory.constant, x=[1.0, 2.0]),
+    "trajectory.segment": C(trajectory.segment, p0=[0.0, 0.0], p1=[1.0, 1.0], timing=LAW),
+    "trajectory.circle": C(trajectory.circle, center=[0.0, 0.0, 0.0], radius=0.5, timing=LAW, normal=[0.0, 0.0, 1.0],
+                           start=[1.0, 0.0, 0.0]),
+    "trajectory.rotation_about_axis": C(trajectory.rotation_about_axis, R0=R, axis=[0.0, 0.0, 1.0], timing=LAW),
+    "trajectory.stack": C(lambda ref1, ref2: trajectory.stack(ref1, ref2), ref1=REF, ref2=REF,
+                          names={"ref1": ("refs[0]",), "ref2": ("refs[1]",)}),
+    # transforms
+    "transforms.homogeneous": C(transforms.homogeneous, R=R, p=[0.1, 0.2, 0.3]),
+    "transforms.check": C(transforms.check, A=T4, name="A"),
+    "transforms.inverse": C(transforms.inverse, A=T4),
+    "transforms.apply": C(transforms.apply, A=T4, points=[1.0, 2.0, 3.0]),
+    "transforms.compose": C(lambda A1, A2, frame="current": transforms.compose(A1, A2, frame=frame), A1=T4,
+                            A2=np.eye(4), frame="current"),
+    # widgets
+    "widgets.joint_ranges": C(lambda arm: importlib.import_module("robmod.widgets").joint_ranges(arm), arm=ARM3),
+    "widgets.arm_sliders": C(lambda arm, q0=None, frames=True: importlib.import_module("robmod.widgets").arm_sliders(
+        arm, q0, frames), arm=ARM2, q0=Q2, frames=True, joints=("q0",), examples=3),
+    "widgets.jacobian_explorer": C(lambda arm, q0=None, task=None, scale=0.3, force=False: importlib.import_module(
+        "robmod.widgets").jacobian_explorer(arm, q0, task, scale, force), arm=ARM2, q0=Q2, task="planar_position",
+        scale=0.3, force=False, joints=("q0",), examples=3),
+    "widgets.rotation_explorer": C(lambda angles=(0.5, 0.6, -0.3), representation="ZYZ Euler": importlib.import_module(
+        "robmod.widgets").rotation_explorer(angles, representation), angles=(0.5, 0.6, -0.3),
+        representation="ZYZ Euler", examples=3),
+    "widgets.interactive_output": C(lambda f, controls: importlib.import_module("robmod.widgets").interactive_output(
+        f, controls), f=print, controls=Lazy(lambda: {"x": importlib.import_module("ipywidgets").FloatSlider(0.5)}),
+        kinds={"controls": "object"}, examples=3),
+}
+
+#: Public callables with no case, and why: records the library builds from checked values, exceptions, verdicts.
+EXEMPT = {
+    "dynamics.Physical": "a record that dynamics.physical fills from the checked robot file",
+    "dynamics.Derivation": "a record of the sympy derivation, built by dynamics.lagrange",
+    "dynamics.Simulation": "a record of a run, built by dynamics.integrate",
+    "ik.Solutions": "a record of the solutions, built by the ik solvers",
+    "clik.Result": "a record of a run, built by clik.simulate",
+    "objectives.Objective": "a record of two functions, built by the objectives",
+    "errors.SingularityError": "an exception class",
+    "errors.DivergenceError": "an exception class",
+    "errors.RepresentationSingularityWarning": "a warning class",
+    "errors.KinematicSingularityWarning": "a warning class",
+    "errors.ConvergenceWarning": "a warning class",
+    "exercises.Verdict": "the verdict exception of the checkers",
+    "exercises.NotAnswered": "a verdict exception of the checkers",
+    "exercises.WrongAnswer": "a verdict exception of the checkers",
+    "exercises.student_versions": "writes notebooks to a directory (tested by tests/test_student_versions.py)",
+}
+
+#: Cases that still break the contract, in modules their owners are reworking: (case, class) → why.
+XFAIL = {}
+
+
+# ---------------------------------------------------------------------------------------------------------------
+# Bad values
+
+
+JOINT_COUNT = {"q", "q0", "q1", "q2", "qd", "qd0", "qdd", "tau"}
+
+
+def kind_of(case, name, value):
+    """How an argument is varied: 'array' (numbers), 'count', 'choice' (a name), 'flag', or 'object'."""
+    if name in case.kinds:
+        return case.kinds[name]
+    if isinstance(value, (bool, np.bool_)):
+        return "flag"
+    if isinstance(value, str):
+        return "choice"
+    if isinstance(value, (int, float, np.number, np.ndarray)) or (
+            isinstance(value, (list, tuple)) and all(isinstance(v, (int, float, list, tuple)) for v in value)):
+        return "array"
+    return "object"
+
+
+class Unconvertible:
+    """An object whose conversion to an array raises."""
+
+    def __array__(self, dtype=None, copy=None):
+        raise RuntimeError("this object cannot be converted")
+
+
+def _array_values(a, cls, n, joint):
+    """Strategy of bad values of class ``cls`` for an argument whose valid value is the array ``a``."""
+    shape = a.shape
+    at = st.integers(0, max(a.size - 1, 0))
+
+    def poke(value):
+        def put(i):
+            b = a.astype(complex if isinstance(value, complex) else float).copy()
+            if b.size:
+                b.flat[i] = value
+            else:
+                b = np.asarray(value)
+            return b if b.ndim else b[()]
+        return at.map(put)
+
+    if cls == "wrong type":
+        strings = np.full(shape, "0.5").tolist() if shape else "0.5"
+        return st.sampled_from([None, "abc", strings, {"x": 1.0}, Unconvertible(), print, b"\x00\x01", object()])
+    if cls == "wrong shape":
+        options = [np.append(a, 0.5) if a.ndim <= 1 else np.concatenate([a, a[..., :1]], -1),
+                   np.zeros(shape + (2,)), np.zeros((2,) + shape + (2,))]
+        if a.ndim >= 1 and shape[-1] > 1:
+            options += [a[..., :-1]]
+        if a.ndim >= 1 and a.size > 1:
+            options += [[np.ravel(a).tolist(), [1.0]]]  # ragged
+        if a.ndim == 2 and shape[0] != shape[1]:
+            options += [a.T]
+        return st.sampled_from(options)
+    if cls == "nan":
+        return poke(np.nan)
+    if cls == "inf":
+        return st.sampled_from([np.inf, -np.inf]).flatmap(poke)
+    if cls == "complex":
+        return st.sampled_from([1j, 0.5 + 1e-3j, -2j]).flatmap(lambda c: poke(complex(np.ravel(a)[0] if a.size
+                                                                                          else 0.0) + c))
+    if cls == "empty":
+        return st.sampled_from([[], np.empty((0,)), np.empty((0,) + shape), np.empty(shape[:-1] + (0,))])
+    if cls == "0-d":
+        first = float(np.ravel(a)[0]) if a.size else 0.0
+        return st.sampled_from([np.array(first), np.float64(first), first])
+    if cls == "bool":
+        return st.sampled_from([True, False, np.asarray(a != 0), np.ones(shape, dtype=bool)])
+    if cls == "huge":
+        return st.sampled_from([1e300, 1e308, 10**400, -1e308]).flatmap(
+            lambda h: st.sampled_from([a * 0 + h if not isinstance(h, int) else h, a * 1e300 if a.size else h]))
+    if cls == "wrong joint count" and joint:
+        fewer = [np.zeros(shape[:-1] + (n - 1,))] if n > 1 else []
+        return st.sampled_from(fewer + [np.zeros(shape[:-1] + (n + 1,)), np.zeros((3, n + 1)), np.zeros(shape[:-1] + (n + 3,))])
+    return None
+
+
+def _other_values(kind, cls):
+    """Strategy of bad values for a count, a name, a flag or an object."""
+    if kind == "count":
+        table = {"wrong type": [None, 1.5, "3", [1.5], print], "nan": [math.nan], "inf": [math.inf],
+                 "complex": [3 + 1j], "bool": [True], "huge": [10**12, 10**30], "0-d": [np.array(2)],
+                 "empty": [[], np.empty(0)], "wrong shape": [np.array([[2]])]}
+    elif kind == "choice":
+        table = {"wrong type": [None, 3, "nope", ["pose"], b"pose"], "empty": [""], "bool": [True]}
+    elif kind == "flag":
+        table = {"wrong type": ["yes", None, 2.5, np.array([True, False])], "nan": [math.nan]}
+    else:
+        table = {"wrong type": [None, "abc", 3.5, np.zeros(3), Unconvertible()], "empty": [[], ""], "bool": [True],
+                 "nan": [math.nan], "complex": [1j]}
+    return st.sampled_from(table[cls]) if cls in table else None
+
+
+def strategies(case, cls):
+    """The arguments that have bad values of class ``cls``, each with its strategy: {name: strategy}."""
+    out = {}
+    args = {k: value_of(v) for k, v in case.args.items()}
+    for name, value in args.items():
+        if name in case.fixed:
+            continue
+        kind = kind_of(case, name, value)
+        joint = name in case.joints
+        if kind == "array":
+            a = np.asarray(value, dtype=float)
+            s = _array_values(a, cls, a.shape[-1] if a.ndim else 1, joint)
+        else:
+            s = _other_values(kind, cls)
+        if s is not None:
+            out[name] = s
+    return out
+
+
+# ---------------------------------------------------------------------------------------------------------------
+# Running a call
+
+
+class Hang(Exception):
+    """A call ran past SECONDS."""
+
+
+def _alarm(signum, frame):
+    raise Hang(f"still running after {SECONDS} s")
+
+
+def finite(result, depth=0):
+    """True when every number in ``result`` (arrays, tuples, dicts, records) is finite."""
+    if depth > 4:
+        return True
+    if isinstance(result, np.ndarray):
+        return result.dtype.kind not in "fc" or bool(np.all(np.isfinite(result)))
+    if isinstance(result, (float, complex, np.floating, np.complexfloating)):
+        return bool(np.isfinite(result))
+    if isinstance(result, (list, tuple)):
+        return all(finite(r, depth + 1) for r in result)
+    if isinstance(result, dict):
+        return all(finite(r, depth + 1) for r in result.values())
+    if dataclasses.is_dataclass(result) and not isinstance(result, type):
+        return all(finite(getattr(result, f.name), depth + 1) for f in dataclasses.fields(result))
+    return True
+
+
+def mentions(message, names):
+    return any(re.search(rf"(?<![\w]){re.escape(n)}(?![\w])", message) for n in names)
+
+
+def call(case, name, bad):
+    """Call ``case`` with argument ``name`` replaced by ``bad``: the outcome, and the message for a report."""
+    target = case.target() if case.factory else case.target
+    kwargs = {k: value_of(v) for k, v in case.args.items()}
+    kwargs[name] = bad
+    names = (name, *case.names.get(name, ()))
+    signal.signal(signal.SIGALRM, _alarm)
+    signal.setitimer(signal.ITIMER_REAL, SECONDS)
+    faulthandler.dump_traceback_later(WATCHDOG, exit=True)
+    try:
+        with warnings.catch_warnings():
+            warnings.simplefilter("ignore")
+            result = target(**kwargs)
+    except Hang as exc:
+        return "hung", str(exc)
+    except exercises.Verdict as exc:
+        return ("refused (verdict)" if name in case.verdicts else "raised a verdict for an argument not the "
+                "student's"), str(exc)
+    except (ValueError, TypeError) as exc:
+        what = "SingularityError" if isinstance(exc, SingularityError) else type(exc).__name__
+        if mentions(str(exc), names):
+            return "refused", f"{what}: {exc}"
+        return "refused without naming the argument", f"{what}: {exc}"
+    except Exception as exc:  # noqa: BLE001 — the point: any other exception breaks the contract
+        return f"raised {type(exc).__name__}", str(exc)
+    finally:
+        signal.setitimer(signal.ITIMER_REAL, 0)
+        faulthandler.cancel_dump_traceback_later()
+        plt.close("all")
+    return ("returned a finite result", "") if finite(result) else ("returned nan or inf", repr(result)[:200])
+
+
+GOOD = {"refused", "refused (verdict)", "returned a finite result"}
+
+
+# ---------------------------------------------------------------------------------------------------------------
+# The tests
+
+
+def _params():
+    for key, case in CASES.items():
+        for cls in CLASSES:
+            marks = [pytest.mark.xfail(strict=True, reason=XFAIL[key, cls])] if (key, cls) in XFAIL else []
+            yield pytest.param(key, cls, id=f"{key}-{cls}", marks=marks)
+
+
+@pytest.mark.parametrize("key, cls", list(_params()))
+def test_bad_input_is_refused_by_name_or_gives_a_finite_result(key, cls):
+    case = CASES[key]
+    try:
+        options = strategies(case, cls)
+    except Exception as exc:  # noqa: BLE001 — the valid call itself could not be made
+        pytest.fail(f"the valid arguments of {key} could not be made: {type(exc).__name__}: {exc}")
+    if not options:
+        pytest.skip(f"{key} has no argument that takes a value of class {cls!r}")
+
+    @settings(max_examples=case.examples, deadline=None, derandomize=True, database=None,
+              phases=[Phase.explicit, Phase.generate], suppress_health_check=list(HealthCheck))
+    @given(data=st.data())
+    def check(data):
+        name = data.draw(st.sampled_from(sorted(options)), label="argument")
+        bad = data.draw(options[name], label="value")
+        outcome, message = call(case, name, bad)
+        TALLY[cls][outcome] += 1
+        if outcome not in GOOD:
+            FAILURES[key].append(f"{cls}: {name} = {_short(bad)} → {outcome}: {message[:200]}")
+        assert outcome in GOOD, f"{key}({name} = {_short(bad)}): {outcome}: {message[:300]}"
+
+    check()
+
+
+def _short(value):
+    text = repr(value).replace("\n", " ")
+    return text if len(text) <= 60 else text[:57] + "..."
+
+
+def public_callables():
+    """Every public function and class of every robmod module, as 'module.name'."""
+    out = []
+    for module_name in robmod._SUBMODULES:
+        module = importlib.import_module(f"robmod.{module_name}")
+        names = getattr(module, "__all__", None) or [n for n in vars(module) if not n.startswith("_")]
+        for n in names:
+            obj = getattr(module, n)
+            if (inspect.isfunction(obj) or inspect.isclass(obj)) and obj.__module__ == module.__name__:
+                out.append(f"{module_name}.{n}")
+                if inspect.isclass(obj) and not issubclass(obj, BaseException):
+                    out += [f"{module_name}.{n}.{m}" for m, f in vars(obj).items()
+                            if not m.startswith("_") and inspect.isfunction(f)]
+    return out
+
+
+def test_every_public_function_has_a_case():
+    """The suite covers every public function: a new one needs a case here (or a reason in EXEMPT)."""
+    covered = set(CASES) | set(EXEMPT)
+    missing = [name for name in public_callables() if name not in covered
+               and not any(name.startswith(e + ".") for e in EXEMPT)]
+    assert not missing, f"public callables without a case in tests/test_trust.py: {missing}"
+
+
+@pytest.fixture(scope="module", autouse=True)
+def tally():
+    """Write the tally to build/trust_tally.json and print it (seen with -s) when the module is done."""
+    yield
+    if not TALLY:
+        return
+    out = ROOT / "build" / "trust_tally.json"
+    out.parent.mkdir(exist_ok=True)
+    classes = {cls: dict(TALLY[cls]) for cls in CLASSES if TALLY[cls]}
+    total = sum(sum(c.values()) for c in classes.values())
+    out.write_text(json.dumps({"inputs": total, "classes": classes, "failures": FAILURES}, indent=1,
+                              ensure_ascii=False), encoding="utf-8")
+    print(f"\ntrust suite: {total} bad inputs tried ({out.relative_to(ROOT)})")
+    for cls, outcomes in classes.items():
+        print(f"  {cls:18s} " + ", ".join(f"{k}: {v}" for k, v in sorted(outcomes.items(), key=lambda kv: -kv[1])))
+
+
+def test_numpy_older_than_2_fails_at_import_with_the_reason(tmp_path):
+    """Issue 11: numpy 1.26 imported and ran robmod although the requirement is numpy ≥ 2."""
+    fake = tmp_path / "numpy"
+    fake.mkdir()
+    (fake / "__init__.py").write_text('__version__ = "1.26.4"\n', encoding="utf-8")
+    code = textwrap.dedent("""
+        try:
+            import robmod
+        except ImportError as exc:
+            print("ImportError:", exc)
+        else:
+            print("imported")
+    """)
+    env = {"PYTHONPATH": f"{tmp_path}:{ROOT / 'lib'}", "PATH": "/usr/bin:/bin"}
+    out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, env=env, timeout=60)
+    assert "ImportError: robmod needs numpy >= 2.0; numpy 1.26.4 is installed" in out.stdout, out.stdout + out.stderr
+    (fake / "__init__.py").write_text('__version__ = "2.1.0"\n', encoding="utf-8")
+    out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, env=env, timeout=60)
+    assert out.stdout.strip() == "imported", out.stdout + out.stderr
