@@ -26,13 +26,14 @@ def best(f, number, repeat=5):
 
 
 def side_by_side(ours, peer, repeat=5):
-    """Best times of two functions measured in alternation, so that a load on the machine hits both alike."""
+    """Best CPU times of two functions measured in alternation: what other processes do to the machine hits
+    both alike, and CPU time (time.process_time) does not count the time the process waited for a core."""
     a, b = [], []
     for _ in range(repeat):
         for f, out in ((ours, a), (peer, b)):
-            t0 = time.perf_counter()
+            t0 = time.process_time()
             f()
-            out.append(time.perf_counter() - t0)
+            out.append(time.process_time() - t0)
     return min(a), min(b)
 
 

@@ -1,5 +1,5 @@
 """Lecture mode in a real browser: JupyterLab on loopback, headless Chromium driven by Playwright, chapter 00 run,
-a joint slider moved — the printed pose and the figure must change.
+a joint slider moved — the printed pose and the figure (an ipympl canvas) must change.
 
 Skipped, with the reason, where Chromium (Debian's ``chromium``) or Playwright is missing; ``.ci/run`` installs both.
 """
@@ -68,17 +68,19 @@ def test_a_slider_moves_the_arm_and_updates_the_pose(lab, tmp_path):
         numbers = page.locator(".widget-html", has_text="T_e(q)").first
         numbers.wait_for(timeout=180_000)
         tool = page.locator(".widget-vbox", has=numbers).first
-        figure = tool.locator("img").first
+        figure = tool.locator("canvas").first
         figure.wait_for(timeout=60_000)
-        before_text, before_png = numbers.inner_text(), figure.get_attribute("src")
+        pixels = "c => c.toDataURL()"
+        time.sleep(2)  # the first frame
+        before_text, before_png = numbers.inner_text(), figure.evaluate(pixels)
         page.locator(".widget-slider .noUi-handle").first.focus()
         for _ in range(20):
             page.keyboard.press("ArrowRight")
         deadline = time.time() + 60
-        while time.time() < deadline and numbers.inner_text() == before_text:
+        while time.time() < deadline and (numbers.inner_text() == before_text or figure.evaluate(pixels) == before_png):
             time.sleep(0.5)
         tool.screenshot(path=str(tmp_path / "lecture_widget.png"))
-        after_text, after_png = numbers.inner_text(), figure.get_attribute("src")
+        after_text, after_png = numbers.inner_text(), figure.evaluate(pixels)
         browser.close()
     assert after_text != before_text, "the printed pose did not change when the slider moved"
     assert after_png != before_png, "the figure was not redrawn when the slider moved"

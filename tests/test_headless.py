@@ -147,5 +147,5 @@ def test_a_chapter_executes_headlessly_without_a_stall(path, workdir):
             break  # a further stall would cost CELL_TIMEOUT seconds more: one is enough to fail
     found = stalls(path.stem, runs)
     summary = ", ".join(f"{total:.1f}" for _, total, _ in runs)
-    assert not found, (f"{path.name} stalls under nbclient (per-cell timeout {CELL_TIMEOUT} s; run times {summary} s):\n  "
-                       + "\n  ".join(found))
+    assert not found, (f"{path.name} stalls under nbclient (per-cell timeout {CELL_TIMEOUT} s; "
+                       f"run times {summary} s):\n  " + "\n  ".join(found))

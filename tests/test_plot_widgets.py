@@ -59,8 +59,47 @@ def test_arm_sliders_update_the_pose():
 
 
 def test_slider_ranges_follow_the_limits():
-    lim = widgets.joint_ranges(robots.load("stanford"))
-    assert np.allclose(lim[2], [0.3, 1.3]) and np.allclose(lim[0], [-np.pi, np.pi])
+    box = widgets.arm_sliders(robots.load("stanford"))
+    sliders = box.children[0].children[0].children
+    assert np.isclose(sliders[2].min, 0.3) and np.isclose(sliders[2].max, 1.3)
+    assert np.isclose(sliders[0].min, -np.pi) and np.isclose(sliders[0].max, np.pi)
+
+
+def test_live_views_move_the_artists_of_one_figure_while_dragged():
+    arm = robots.load("anthropomorphic")
+    box = widgets.arm_sliders(arm)
+    sliders, canvas = box.children[0].children[0].children, box.children[1]
+    assert all(s.continuous_update for s in sliders)
+    figure, links = canvas.figure, canvas.figure.axes[0].get_lines()[0]
+    before = np.array(links.get_data_3d())
+    sliders[1].value = 0.7
+    assert canvas.figure is figure and figure.axes[0].get_lines()[0] is links  # moved, not redrawn anew
+    after = np.array(links.get_data_3d())
+    assert not np.allclose(before, after)
+    assert np.allclose(after.T[-1], arm.fkine([0.0, 0.7, 0.0])[:3, 3])  # the tip where T_e puts it
+
+
+def test_clik_gains_reruns_the_simulation_and_shows_what_went_wrong():
+    from robmod import clik, trajectory as traj
+
+    arm = robots.load("two_link_planar")
+    ref = traj.segment([1.2, 0.5], [0.8, 1.0], traj.sinusoidal(L=1.0, T=1.0))
+    runs = []
+
+    def run(K=50.0):
+        if K > 900:
+            raise ValueError("too stiff for this test")
+        runs.append(K)
+        return clik.simulate(arm, ref, [0.1, 1.4], "inverse", "planar_position", K=K, T=1.0, dt=2e-3)
+
+    box = widgets.clik_gains(arm, run, {"K": (50.0, 1.0, 1000.0)})
+    slider, message = box.children[0].children[0].children[0], box.children[0].children[1]
+    assert slider.continuous_update and runs == [50.0]
+    slider.value = 200.0
+    assert runs[-1] == 200.0 and message.value == ""
+    assert "K = 200" in box.children[1].figure.texts[0].get_text()  # the title follows the gains
+    slider.value = 1000.0
+    assert "too stiff" in message.value and runs[-1] == 200.0  # the last run stays
 
 
 def test_rotation_explorer_shows_every_representation():
@@ -74,19 +113,77 @@ def test_rotation_explorer_shows_every_representation():
     assert "1.5708" in numbers.value
 
 
-def test_frame_labels_follow_the_joint_numbering():
+def test_frame_labels_follow_the_joint_numbering_and_share_an_origin():
     ax = plot.arm(robots.load("spherical_wrist"), [0.1, 0.2, 0.3])
-    assert [t.get_text() for t in ax.texts] == ["3", "4", "5", "6"]
+    assert [t.get_text() for t in ax.texts] == ["3, 4, 5", "6"]  # frames 3, 4, 5 meet at the wrist point
 
 
-def test_solutions_overlay_one_line_per_solution():
+def test_joint_axes_are_drawn_through_every_joint():
+    arm = robots.load("anthropomorphic")
+    drawing = plot.ArmDrawing(arm, plot.axes(3), [0.2, 0.5, -0.7], frames=False)
+    x, y, z = drawing.axes.get_data_3d()
+    assert len(x) == 3 * arm.n  # one segment (and a break) per joint
+    T = arm.fkine_all([0.2, 0.5, -0.7])
+    for i in range(arm.n):
+        seg = np.c_[x, y, z][3 * i:3 * i + 2]
+        direction = (seg[1] - seg[0]) / np.linalg.norm(seg[1] - seg[0])
+        assert np.allclose(direction, T[i, :3, 2])  # along z_{i-1}, through o_{i-1}
+        assert np.isclose(np.linalg.norm(np.cross(T[i, :3, 3] - seg[0], direction)), 0.0)
+
+
+def test_update_moves_the_drawing_to_the_new_configuration():
+    arm = robots.load("three_link_planar")
+    drawing = plot.ArmDrawing(arm, plot.axes(2), [0.0, 0.0, 0.0])
+    drawing.update([0.3, 0.4, -0.2])
+    x, y = drawing.links.get_data()
+    assert np.allclose(np.c_[x, y], arm.points([0.3, 0.4, -0.2])[:, :2])
+
+
+def test_solutions_get_one_subplot_each_with_the_target():
     from robmod import ik
 
-    sols = ik.anthropomorphic(robots.load("anthropomorphic"), [0.5, 0.3, 0.4])
-    ax = plot.solutions(robots.load("anthropomorphic"), sols, z_axes=(2,))
-    assert [t.get_text() for t in ax.get_legend().get_texts()] == list(sols.labels)
-    widths = [line.get_linewidth() for line in ax.get_lines() if not line.get_label().startswith("_")]
-    assert widths == sorted(widths, reverse=True)
+    arm = robots.load("anthropomorphic")
+    sols = ik.anthropomorphic(arm, [0.5, 0.3, 0.4])
+    fig = plot.solutions(arm, sols, z_axes=(2,))
+    assert [ax.get_title() for ax in fig.axes] == list(sols.labels)
+    assert len({(ax.get_xlim(), ax.get_ylim(), ax.get_zlim(), ax.elev, ax.azim) for ax in fig.axes}) == 1  # shared
+    for ax in fig.axes:
+        assert any(np.shape(line.get_data_3d()) == (3, 1) and np.allclose(np.ravel(line.get_data_3d()), [0.5, 0.3, 0.4])
+                   for line in ax.get_lines())  # the target point
+
+
+def test_the_dh_figure_names_the_four_parameters():
+    from robmod.arm import Link, SerialArm
+
+    ax = plot.dh(SerialArm([Link(a=0.5, alpha=np.pi / 3, d=0.3)]), [0.8], names=("i-1", "i"))
+    texts = {t.get_text() for t in ax.texts}
+    assert {"$a_{i}$", "$d_{i}$", "$\\vartheta_{i}$", "$\\alpha_{i}$", "$z_{i-1}$", "$x_{i}$"} <= texts
+
+
+def test_clik_report_has_the_stick_diagram_and_data_limited_log_axes():
+    from robmod import clik, trajectory as traj
+
+    arm = robots.load("two_link_planar")
+    ref = traj.segment([1.2, 0.5], [0.8, 1.0], traj.sinusoidal(L=1.0, T=1.0))
+    res = clik.simulate(arm, ref, [0.1, 1.4], "inverse", "planar_position", K=50.0, T=1.0, dt=1e-2)
+    report = plot.ClikReport(res, arm, title="t")
+    assert len(report.fig.axes) == 5 and len(report.stick_lines) == 13
+    lo, hi = report.e_ax.get_ylim()
+    e = res.position_error[1:]
+    assert lo <= e[e > 0].min() and lo > 1e-12 and hi >= e.max()  # the data's decades, not 1e-16
+    assert "[m]" in report.e_ax.get_ylabel() and "[rad]" in report.q_ax.get_ylabel()
+    faster = clik.simulate(arm, ref, [0.1, 1.4], "inverse", "planar_position", K=5.0, T=1.0, dt=1e-2)
+    report.update(faster)
+    assert np.allclose(report.e_line.get_ydata()[1:], faster.position_error[1:])
+
+
+def test_animation_frames_include_the_events_and_stay_small():
+    arm = robots.load("three_link_planar")
+    t = np.linspace(0, 2, 2001)
+    q = np.c_[np.sin(t), np.cos(t), t]
+    assert 1234 in plot.frame_indices(t, q, frames=10, events=[1.234])
+    anim = plot.animate(arm, q, t, frames=30, path=arm.fkine(q)[:, :2, 3], events={1.234: "here"})
+    assert len(anim.to_jshtml()) < 250_000
 
 
 def test_force_ellipse_and_the_explorer_with_both():

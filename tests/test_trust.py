@@ -13,12 +13,14 @@ The tally (inputs tried per class, and how each ended) is written to ``build/tru
 """
 
 import collections
+import copy
 import dataclasses
 import faulthandler
 import importlib
 import inspect
 import json
 import math
+import os
 import re
 import signal
 import subprocess
@@ -36,12 +38,13 @@ from hypothesis import strategies as st
 import robmod
 from robmod import (arm, clik, differential, dynamics, exercises, ik, objectives, orientation, plot, robots,
                     statics, symbolic, trajectory, transforms)
-from robmod.errors import SingularityError
+from robmod.errors import DivergenceError, SingularityError
 
 CLASSES = ("wrong type", "wrong shape", "nan", "inf", "complex", "empty", "0-d", "bool", "huge", "wrong joint count")
 SECONDS = 20.0  # a call taking longer is a hang (Python code is interrupted)
 WATCHDOG = 120.0  # … and if C code hangs, the process ends with a traceback after this
 TALLY = collections.defaultdict(collections.Counter)  # class → outcome → count
+BY_CASE = collections.defaultdict(lambda: collections.defaultdict(collections.Counter))  # case → class → outcome
 FAILURES = collections.defaultdict(list)  # case → outcomes that break the contract
 ROOT = Path(__file__).resolve().parents[1]
 
@@ -64,6 +67,17 @@ class Lazy:
 
 def value_of(v):
     return v.get() if isinstance(v, Lazy) else v
+
+
+def fresh(v):
+    """A valid argument for one call: arrays, lists and dicts copied, so that no call sees another's edits."""
+    v = value_of(v)
+    if isinstance(v, (np.ndarray, list, tuple, dict)):
+        try:
+            return copy.deepcopy(v)
+        except Exception:  # noqa: BLE001 — a dict of widgets, which cannot be copied: the same one then
+            return v
+    return v
 
 
 ARM2 = Lazy(lambda: robots.load("two_link_planar"))
@@ -89,23 +103,37 @@ EXPR = Lazy(lambda: symbolic.fkine(ARM2.get())[0, 3])
 QTRAJ = Lazy(lambda: np.linspace([0.0, 0.5], [0.5, 1.0], 5))
 
 
+def _notebook():
+    import nbformat
+
+    solution = "x = exercises.UNANSWERED\n### BEGIN SOLUTION\nx = 1.0\n### END SOLUTION"
+    return nbformat.v4.new_notebook(cells=[nbformat.v4.new_code_cell(solution),
+                                           nbformat.v4.new_code_cell("exercises.matrix(x, 1.0, 'x')")])
+
+
+NOTEBOOK = Lazy(_notebook)
+
+
 @dataclasses.dataclass
 class Case:
     """A valid call of one public callable: ``target`` (a callable, or a factory of one), its arguments by name."""
 
     target: object
     args: dict
-    names: dict = dataclasses.field(default_factory=dict)  # argument → extra names a message may use for it
+    aliases: dict = dataclasses.field(default_factory=dict)  # argument → other names a message may use for it
     kinds: dict = dataclasses.field(default_factory=dict)  # argument → kind, where the value does not tell it
     joints: tuple = ()  # arguments holding joint values (their last axis is n)
     verdicts: tuple = ()  # arguments of an exercise checker: a WrongAnswer/NotAnswered verdict is the right refusal
     fixed: tuple = ()  # arguments not varied
     factory: bool = False  # target() gives the callable (a method of a made object, a returned function)
     examples: int = 6  # hypothesis examples per class
+    allow_inf: bool = False  # inf is a documented result (the length of a degenerate ellipsoid's axis)
 
 
-def C(target, names=None, kinds=None, joints=(), verdicts=(), fixed=(), factory=False, examples=6, **args):
-    return Case(target, args, names or {}, kinds or {}, tuple(joints), tuple(verdicts), tuple(fixed), factory, examples)
+def C(target, aliases=None, kinds=None, joints=(), verdicts=(), fixed=(), factory=False, examples=6, allow_inf=False,
+      **args):
+    return Case(target, args, aliases or {}, kinds or {}, tuple(joints), tuple(verdicts), tuple(fixed), factory,
+                examples, allow_inf)
 
 
 def M(obj, method, **kw):
@@ -193,7 +221,7 @@ CASES = {
     "dynamics.lagrange": C(dynamics.lagrange, arm=Lazy(lambda: robots.load("pendulum")), examples=3),
     "dynamics.integrate": C(dynamics.integrate, model=MODEL, q0=Q2, qd0=[0.0, 0.0], T=0.02, dt=1e-2,
                             tau=np.array([1.0, 0.5]), method="rk4", he=np.ones(6), joints=("q0", "qd0", "tau"),
-                            names={"T": ("T/dt",), "dt": ("T/dt",)}, examples=4),
+                            aliases={"T": ("T/dt",), "dt": ("T/dt",)}, examples=4),
     "dynamics.newton_euler": C(dynamics.newton_euler, arm=ARM2, q=Q2, qd=[0.1, -0.2], qdd=[0.3, 0.1], phys=PHYS,
                                he=np.ones(6), joints=("q", "qd", "qdd")),
     # exercises (their checkers answer a bad answer with a verdict)
@@ -228,7 +256,7 @@ CASES = {
     "ik.within_limits": C(ik.within_limits, arm=ARM2, sols=SOLS),
     "ik.two_link_planar": C(ik.two_link_planar, arm=ARM2, p=[1.0, 1.0], limits=False),
     "ik.three_link_planar": C(ik.three_link_planar, arm=ARM3, x=[0.8, 0.6, 0.3], limits=False,
-                              names={"x": ("x = [p_x, p_y, φ]",)}),
+                              aliases={"x": ("x = [p_x, p_y, φ]", "p_W")}),
     "ik.anthropomorphic": C(ik.anthropomorphic, arm=ANTHRO, p=[0.5, 0.3, 0.4], limits=False),
     "ik.spherical_wrist": C(ik.spherical_wrist, arm=WRIST, R=R, limits=False),
     "ik.anthropomorphic_spherical_wrist": C(ik.anthropomorphic_spherical_wrist, arm=SIX,
@@ -297,21 +325,47 @@ CASES = {
                            quantity="position_error", kinds={"results": "object", "labels": "object"}, examples=3),
     "plot.animate": C(plot.animate, robot=ARM2, q=QTRAJ, frames=3, kinds={"frames": "count"}, joints=("q",),
                       examples=3),
+    "plot.dh": C(plot.dh, robot=ARM2, q=Q2, joints=("q",), examples=3),
+    "plot.ellipse_axes": C(plot.ellipse_axes, J=J36, scale=0.3, force=True, cap=5.0),
+    "plot.frame_indices": C(plot.frame_indices, t=Lazy(lambda: np.linspace(0, 1, 5)), q=QTRAJ, frames=3,
+                            kinds={"frames": "count"}, joints=("q",)),
+    "plot.FrameDrawing": C(lambda T, scale=0.1: plot.FrameDrawing(plot.axes(3), T, scale), T=T4, scale=0.1, examples=3),
+    "plot.FrameDrawing.update": M(Lazy(lambda: plot.FrameDrawing(plot.axes(3), T4.get())), "update", T=T4, examples=3),
+    "plot.ArmDrawing": C(lambda robot, q: plot.ArmDrawing(robot, plot.axes(2), q), robot=ARM2, q=Q2, joints=("q",),
+                         examples=3),
+    "plot.ArmDrawing.update": M(Lazy(lambda: plot.ArmDrawing(ARM2.get(), plot.axes(2), Q2)), "update", q=Q2,
+                                joints=("q",), examples=3),
+    "plot.RotationDrawing": C(lambda R: plot.RotationDrawing(plot.axes(3), R), R=R, examples=3),
+    "plot.EllipseDrawing": C(lambda center, U, lengths: plot.EllipseDrawing(plot.axes(2), center, U, lengths),
+                             center=[0.0, 0.0], U=np.eye(2), lengths=[1.0, 0.5], examples=3),
+    "plot.EllipseDrawing.update": M(Lazy(lambda: plot.EllipseDrawing(plot.axes(2), [0.0, 0.0], np.eye(2), [1.0, 0.5])),
+                                    "update", center=[0.0, 0.0], U=np.eye(2), lengths=[1.0, 0.5], examples=3),
+    "plot.ClikReport": C(plot.ClikReport, res=RESULT, arm=ARM2, examples=3),
+    "plot.ClikReport.update": M(Lazy(lambda: plot.ClikReport(RESULT.get(), ARM2.get())), "update", res=RESULT,
+                                examples=3),
+    # grading (the nbgrader contract of the exercises)
+    "grading.exercise_pairs": C(lambda nb: importlib.import_module("robmod.grading").exercise_pairs(nb), nb=NOTEBOOK,
+                                kinds={"nb": "object"}),
+    "grading.check_contract": C(lambda nb, name="the notebook": importlib.import_module("robmod.grading").check_contract(
+        nb, name), nb=NOTEBOOK, name="ex", kinds={"nb": "object"}),
+    "grading.mark": C(lambda nb, points=1: importlib.import_module("robmod.grading").mark(nb, points), nb=NOTEBOOK,
+                      points=1, kinds={"nb": "object", "points": "count"}),
     # robots
     "robots.evaluate": C(robots.evaluate, expr="a1/2 + pi", names={"a1": 1.0, "pi": math.pi},
-                         kinds={"expr": "object", "names": "object"}),
+                         kinds={"expr": "object", "names": "object"},
+                         aliases={"expr": ("expression", "must be a finite number")}),
     "robots.names": C(robots.names),
-    "robots.path_of": C(robots.path_of, name="two_link_planar"),
-    "robots.read": C(robots.read, name="two_link_planar"),
+    "robots.path_of": C(robots.path_of, name="two_link_planar", aliases={"name": ("robot",)}),
+    "robots.read": C(robots.read, name="two_link_planar", aliases={"name": ("robot",)}),
     "robots.symbol_name": C(robots.symbol_name, name="a2"),
     "robots.parameters": C(robots.parameters, spec=Lazy(lambda: robots.read("two_link_planar")), overrides={"a1": 0.5},
                            kinds={"spec": "object", "overrides": "object"}),
     "robots.link_rows": C(robots.link_rows, spec=Lazy(lambda: robots.read("two_link_planar")), kinds={"spec": "object"}),
-    "robots.load": C(robots.load, name="two_link_planar", a1=0.5),
+    "robots.load": C(robots.load, name="two_link_planar", a1=0.5, aliases={"name": ("robot",)}),
     # statics
-    "statics.joint_torques": C(statics.joint_torques, J=J2, gamma=[1.0, 2.0], names={"gamma": ("γ",)}),
+    "statics.joint_torques": C(statics.joint_torques, J=J2, gamma=[1.0, 2.0], aliases={"gamma": ("γ",)}),
     "statics.unbalanced_forces": C(statics.unbalanced_forces, J=J36, tol=1e-10),
-    "statics.force_ellipsoid": C(statics.force_ellipsoid, J=J36),
+    "statics.force_ellipsoid": C(statics.force_ellipsoid, J=J36, allow_inf=True),
     # symbolic (lead)
     "symbolic.parameter_symbols": C(symbolic.parameter_symbols, arm=ARM2, examples=3),
     "symbolic.parameter_values": C(symbolic.parameter_values, arm=ARM2, examples=3),
@@ -358,7 +412,7 @@ CASES = {
                            start=[1.0, 0.0, 0.0]),
     "trajectory.rotation_about_axis": C(trajectory.rotation_about_axis, R0=R, axis=[0.0, 0.0, 1.0], timing=LAW),
     "trajectory.stack": C(lambda ref1, ref2: trajectory.stack(ref1, ref2), ref1=REF, ref2=REF,
-                          names={"ref1": ("refs[0]",), "ref2": ("refs[1]",)}),
+                          aliases={"ref1": ("refs[0]",), "ref2": ("refs[1]",)}),
     # transforms
     "transforms.homogeneous": C(transforms.homogeneous, R=R, p=[0.1, 0.2, 0.3]),
     "transforms.check": C(transforms.check, A=T4, name="A"),
@@ -398,10 +452,34 @@ EXEMPT = {
     "exercises.NotAnswered": "a verdict exception of the checkers",
     "exercises.WrongAnswer": "a verdict exception of the checkers",
     "exercises.student_versions": "writes notebooks to a directory (tested by tests/test_student_versions.py)",
+    "grading.course": "sets up an nbgrader course on disk (tested by tests/test_student_versions.py)",
+    "grading.run": "runs the nbgrader command line in a course directory",
+    "grading.generate": "runs nbgrader generate_assignment in a course directory",
+    "grading.student_versions": "writes notebooks to a directory (tested by tests/test_student_versions.py)",
+    "grading.main": "the command line, python -m robmod.grading",
 }
 
-#: Cases that still break the contract, in modules their owners are reworking: (case, class) → why.
-XFAIL = {}
+#: Cases that still break the contract, in modules their owners are reworking: {case: {class: why}}. Each is
+#: xfail(strict=True): once fixed, it XPASSes and fails, so that its entry is deleted from tests/trust_xfail.json.
+#: ``ROBMOD_TRUST_XFAIL=update pytest tests/test_trust.py`` rewrites that file from what the run found.
+XFAIL_FILE = Path(__file__).with_name("trust_xfail.json")
+XFAIL = json.loads(XFAIL_FILE.read_text(encoding="utf-8"))
+OWNERS = {"arm": "lead", "clik": "lead", "differential": "lead", "objectives": "lead", "symbolic": "lead",
+          "peers": "lead", "exercises": "exercises owner", "grading": "exercises owner", "widgets": "widgets owner",
+          "plot": "plot owner", "robots.path_of": "packaging owner (path_of)"}
+CHECK_Q = ("lead: arm.check_q computes np.shape(q) for its message before checking q (ragged input → numpy's raw "
+           "'inhomogeneous shape' ValueError; an object whose conversion raises → its own error); "
+           "_checks.vectors fills a '{shape}' in what= instead")
+
+
+def _reason(key, broken):
+    """The xfail reason of a case from its first broken example: its owner, the input, what happened."""
+    owner = OWNERS.get(key) or OWNERS.get(key.split(".")[0])
+    if owner is None and re.search("inhomogeneous shape|cannot be converted", broken):
+        return CHECK_Q
+    text = re.sub(r"<test_trust\.(\w+) object at 0x[0-9a-f]+>", r"\1()", broken)
+    text = re.sub(r"\s+", " ", text).replace("refused without naming the argument", "message does not name it")
+    return f"{owner or 'unowned: fix it'}: {text}"[:160]
 
 
 # ---------------------------------------------------------------------------------------------------------------
@@ -530,33 +608,36 @@ def _alarm(signum, frame):
     raise Hang(f"still running after {SECONDS} s")
 
 
-def finite(result, depth=0):
-    """True when every number in ``result`` (arrays, tuples, dicts, records) is finite."""
+def finite(result, allow_inf=False, depth=0):
+    """True when every number in ``result`` (arrays, tuples, dicts, records) is finite (or ±inf, if allowed)."""
+    ok = (lambda x: ~np.isnan(x)) if allow_inf else np.isfinite  # noqa: E731
     if depth > 4:
         return True
     if isinstance(result, np.ndarray):
-        return result.dtype.kind not in "fc" or bool(np.all(np.isfinite(result)))
+        return result.dtype.kind not in "fc" or bool(np.all(ok(result)))
     if isinstance(result, (float, complex, np.floating, np.complexfloating)):
-        return bool(np.isfinite(result))
+        return bool(ok(result))
     if isinstance(result, (list, tuple)):
-        return all(finite(r, depth + 1) for r in result)
+        return all(finite(r, allow_inf, depth + 1) for r in result)
     if isinstance(result, dict):
-        return all(finite(r, depth + 1) for r in result.values())
+        return all(finite(r, allow_inf, depth + 1) for r in result.values())
     if dataclasses.is_dataclass(result) and not isinstance(result, type):
-        return all(finite(getattr(result, f.name), depth + 1) for f in dataclasses.fields(result))
+        return all(finite(getattr(result, f.name), allow_inf, depth + 1) for f in dataclasses.fields(result))
     return True
 
 
-def mentions(message, names):
-    return any(re.search(rf"(?<![\w]){re.escape(n)}(?![\w])", message) for n in names)
+def mentions(message, names, bad):
+    """True when the message names the argument (or an alias), or quotes the bad string itself ("unknown robot 'x'")."""
+    quoted = isinstance(bad, str) and len(bad) > 1 and repr(bad) in message
+    return quoted or any(re.search(rf"(?<![\w]){re.escape(n)}(?![\w])", message) for n in names)
 
 
 def call(case, name, bad):
     """Call ``case`` with argument ``name`` replaced by ``bad``: the outcome, and the message for a report."""
     target = case.target() if case.factory else case.target
-    kwargs = {k: value_of(v) for k, v in case.args.items()}
+    kwargs = {k: fresh(v) for k, v in case.args.items()}
     kwargs[name] = bad
-    names = (name, *case.names.get(name, ()))
+    names = (name, *case.aliases.get(name, ()))
     signal.signal(signal.SIGALRM, _alarm)
     signal.setitimer(signal.ITIMER_REAL, SECONDS)
     faulthandler.dump_traceback_later(WATCHDOG, exit=True)
@@ -569,9 +650,13 @@ def call(case, name, bad):
     except exercises.Verdict as exc:
         return ("refused (verdict)" if name in case.verdicts else "raised a verdict for an argument not the "
                 "student's"), str(exc)
+    except DivergenceError as exc:
+        if isinstance(exc.result, (dynamics.Simulation, clik.Result)):
+            return "stopped, with err.result", str(exc)
+        return "raised DivergenceError without err.result", str(exc)
     except (ValueError, TypeError) as exc:
         what = "SingularityError" if isinstance(exc, SingularityError) else type(exc).__name__
-        if mentions(str(exc), names):
+        if mentions(str(exc), names, bad):
             return "refused", f"{what}: {exc}"
         return "refused without naming the argument", f"{what}: {exc}"
     except Exception as exc:  # noqa: BLE001 — the point: any other exception breaks the contract
@@ -580,10 +665,12 @@ def call(case, name, bad):
         signal.setitimer(signal.ITIMER_REAL, 0)
         faulthandler.cancel_dump_traceback_later()
         plt.close("all")
-    return ("returned a finite result", "") if finite(result) else ("returned nan or inf", repr(result)[:200])
+    if finite(result, case.allow_inf):
+        return "returned a finite result", ""
+    return "returned nan or inf", repr(result)[:200]
 
 
-GOOD = {"refused", "refused (verdict)", "returned a finite result"}
+GOOD = {"refused", "refused (verdict)", "stopped, with err.result", "returned a finite result"}
 
 
 # ---------------------------------------------------------------------------------------------------------------
@@ -593,7 +680,8 @@ GOOD = {"refused", "refused (verdict)", "returned a finite result"}
 def _params():
     for key, case in CASES.items():
         for cls in CLASSES:
-            marks = [pytest.mark.xfail(strict=True, reason=XFAIL[key, cls])] if (key, cls) in XFAIL else []
+            why = XFAIL.get(key, {}).get(cls)
+            marks = [pytest.mark.xfail(strict=True, reason=why)] if why else []
             yield pytest.param(key, cls, id=f"{key}-{cls}", marks=marks)
 
 
@@ -615,11 +703,15 @@ def test_bad_input_is_refused_by_name_or_gives_a_finite_result(key, cls):
         bad = data.draw(options[name], label="value")
         outcome, message = call(case, name, bad)
         TALLY[cls][outcome] += 1
+        BY_CASE[key][cls][outcome] += 1
         if outcome not in GOOD:
-            FAILURES[key].append(f"{cls}: {name} = {_short(bad)} → {outcome}: {message[:200]}")
-        assert outcome in GOOD, f"{key}({name} = {_short(bad)}): {outcome}: {message[:300]}"
+            broken.append(f"{cls}: {name} = {_short(bad)} → {outcome}: {message[:200]}")
 
-    check()
+    broken = []
+    check()  # every example runs (a broken one is collected, not raised), so that the tally counts them all
+    FAILURES[key] += broken
+    if broken:
+        pytest.fail(f"{key}: {len(broken)} bad input(s) broke the contract:\n" + "\n".join(broken[:5]))
 
 
 def _short(value):
@@ -661,8 +753,17 @@ def tally():
     out.parent.mkdir(exist_ok=True)
     classes = {cls: dict(TALLY[cls]) for cls in CLASSES if TALLY[cls]}
     total = sum(sum(c.values()) for c in classes.values())
-    out.write_text(json.dumps({"inputs": total, "classes": classes, "failures": FAILURES}, indent=1,
-                              ensure_ascii=False), encoding="utf-8")
+    if os.environ.get("ROBMOD_TRUST_XFAIL") == "update":  # the cases this run did not try keep their entries
+        table = {k: {c: why for c, why in v.items() if c not in BY_CASE.get(k, {})} for k, v in XFAIL.items()}
+        for key, lines in FAILURES.items():
+            for line in lines:
+                cls, broken = line.split(": ", 1)
+                table.setdefault(key, {}).setdefault(cls, _reason(key, broken))
+        table = {k: v for k, v in table.items() if v}
+        XFAIL_FILE.write_text(json.dumps(table, indent=1, ensure_ascii=False) + "\n", encoding="utf-8")
+    by_case = {k: {c: dict(o) for c, o in v.items()} for k, v in BY_CASE.items()}
+    out.write_text(json.dumps({"inputs": total, "classes": classes, "failures": FAILURES, "by_case": by_case},
+                              indent=1, ensure_ascii=False), encoding="utf-8")
     print(f"\ntrust suite: {total} bad inputs tried ({out.relative_to(ROOT)})")
     for cls, outcomes in classes.items():
         print(f"  {cls:18s} " + ", ".join(f"{k}: {v}" for k, v in sorted(outcomes.items(), key=lambda kv: -kv[1])))

@@ -139,7 +139,7 @@ def quaternion_error(R_e: ArrayLike, R_d: ArrayLike) -> np.ndarray:
 
 def nearest_euler_zyz(R, phi_ref):
     """The ZYZ angles of R (either branch, any 2π shift) nearest to ``phi_ref``: a continuous φ_e(t); batched."""
-    cands = np.stack([ori.zyz_unchecked(R, b)[0] for b in ("positive", "negative")])
+    cands = np.stack([ori.rot_to_euler_zyz(R, b, assume_valid=True) for b in ("positive", "negative")])
     cands = phi_ref + ori.wrap(cands - phi_ref)
     pick = np.argmin(np.abs(cands - phi_ref).sum(axis=-1), axis=0)
     return np.take_along_axis(cands, np.asarray(pick)[None, ..., None], axis=0)[0]
@@ -189,9 +189,8 @@ def _solve(G, b):
             Ginv = np.linalg.inv(G)
         except np.linalg.LinAlgError:
             return None, 0.0
-        x = _matvec(Ginv.tolist(), b)
-        F, F_inv = math.hypot(*[math.hypot(*row) for row in G]), float(np.sqrt(np.sum(Ginv * Ginv)))
-        return x, (1.0 if F_inv * max(F, 1.0) * dk.NEAR_SINGULAR_TOL <= 1.0 else _ratio(G))
+        F, F_inv = math.hypot(*[math.hypot(*row) for row in G]), math.hypot(*Ginv.ravel().tolist())
+        return (Ginv @ b).tolist(), (1.0 if F_inv * max(F, 1.0) * dk.NEAR_SINGULAR_TOL <= 1.0 else _ratio(G))
     F = math.hypot(*[math.hypot(*row) for row in G])
     if det and abs(det) >= dk.NEAR_SINGULAR_TOL * F ** (n - 1) * max(F, 1.0):
         return x, 1.0

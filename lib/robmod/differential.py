@@ -132,7 +132,7 @@ def analytical_jacobian(arm, q, representation="euler_zyz", branch="positive", w
         phi = euler_angles(T[..., :3, :3], representation, branch)
     det = np.abs(np.linalg.det(T_euler(phi, representation)))
     what = "sin ϑ" if representation == "euler_zyz" else "cos ϑ"
-    if np.any(det < ori.SINGULAR_TOL):
+    if np.any(det < ori.REPRESENTATION_TOL):
         i = np.unravel_index(np.argmin(det), det.shape) if det.ndim else ()
         raise SingularityError(f"the analytical Jacobian ({_LABELS[representation]}) does not exist at q = "
                                f"{np.round(q[i], 6).tolist()}: {what} = 0 makes T(φ) singular (representation "

@@ -82,7 +82,7 @@ def _read(arm, names, convert):
             raise ValueError(f"{where}: {exc}") from None
 
     def array(x, shape, where):
-        if np.shape(x) != shape:
+        if np.shape(np.array(x, dtype=object)) != shape:  # (an object array: a ragged list has a shape too)
             raise ValueError(f"{where} must have shape {shape}; got {x!r:.60}")
         return np.array([value(v, where) for v in np.ravel(np.array(x, dtype=object))], dtype=object).reshape(shape)
 
@@ -438,7 +438,7 @@ class Model:
         he = self._he(he, q)
         tau = ((self._inertia(q) @ qdd[..., None])[..., 0] + (self._coriolis(q, qd) @ qd[..., None])[..., 0]
                + self._gravity(q) + self._friction(qd) + self._contact(q, he))
-        return _finite(tau, "τ", qd=qd, qdd=qdd)
+        return _finite(tau, "τ", qd=qd, qdd=qdd, **({} if he is None else {"he": he}))
 
     def contact(self, q: ArrayLike, he: ArrayLike | None) -> np.ndarray | float:
         """Jᵀ(q) h_e: the joint torques that balance a contact wrench h_e (6,) at the end-effector (0 without)."""
@@ -471,7 +471,8 @@ class Model:
             When an input has the wrong shape or is not finite and real.
         """
         q, qd, tau = self._states(q=q, qd=qd, tau=tau)
-        return _finite(self._acceleration(q, qd, tau, self._he(he, q)), "q̈", qd=qd, tau=tau)
+        he = self._he(he, q)
+        return _finite(self._acceleration(q, qd, tau, he), "q̈", qd=qd, tau=tau, **({} if he is None else {"he": he}))
 
     @_overflow_checked
     def kinetic_energy(self, q: ArrayLike, qd: ArrayLike) -> np.ndarray:
@@ -774,4 +775,4 @@ def _newton_euler(arm, q, qd, qdd, phys, he):
         joint = mu @ z[i] if arm.links[i].revolute else f @ z[i]
         tau[i] = joint + kr[i] * Im[i] * WDM[i] @ z[i] + phys.viscous[i] * qd[i] + phys.coulomb[i] * np.sign(qd[i])
         f_next, mu_next = f, mu
-    return _finite(tau, "τ", qd=qd, qdd=qdd)
+    return _finite(tau, "τ", qd=qd, qdd=qdd, **({} if he is None else {"he": he}))

@@ -1,29 +1,110 @@
-"""Figures for the course (matplotlib): planar and spatial arms with their frames, workspaces, rotated frames.
+"""Figures for the course (matplotlib): arms with their frames and joint axes, the DH parameters, IK solutions,
+ellipses, CLIK reports laid out like the textbook's, and animations.
 
-Every function draws into ``ax`` (made when not given) and returns it, so figures compose; none calls
-``plt.show()``, and none needs a special front end::
+Every function draws into ``ax`` (made when not given) and returns it (the multi-panel ones return the figure),
+so figures compose; none calls ``plt.show()``, and none needs a special front end::
 
     >>> from robmod import robots, plot
     >>> ax = plot.arm(robots.load("three_link_planar"), [0.3, 0.6, -0.4])
+
+The drawings that move (:class:`ArmDrawing`, :class:`FrameDrawing`, :class:`RotationDrawing`,
+:class:`EllipseDrawing`, :class:`ClikReport`) keep their artists, and ``update`` moves them with ``set_data``:
+the lecture views of :mod:`robmod.widgets` redraw through them, never through a new figure.
+
+Importing the module sets a screen resolution for figures (``figure.dpi`` = :data:`SCREEN_DPI`) and, in
+IPython's inline backend, stores figures as 128-colour PNGs: line art looks the same and weighs a third, so a
+chapter stays under 1 MB.
 """
 
+import base64
+import importlib
+import io
+import math
+
+import matplotlib as mpl
 import matplotlib.pyplot as plt
 import numpy as np
+from matplotlib.backends.backend_agg import FigureCanvasAgg
+from matplotlib.figure import Figure
+from matplotlib.ticker import MaxNLocator
 
-from . import differential, transforms
+from . import differential, statics, transforms
 
 AXIS_COLORS = ("tab:red", "tab:green", "tab:blue")  # x, y, z
 LINK_COLOR = "0.25"
+JOINT_AXIS_COLOR = "0.45"
+_LABEL_BOX = dict(boxstyle="round,pad=0.12", facecolor="white", edgecolor="none", alpha=0.75)
 FIGSIZE = (5.0, 5.0)
+#: Figure resolution [dots per inch]: a 5-inch figure is 400 pixels wide on a screen.
+SCREEN_DPI = 80
+#: Default 3-D view (elevation, azimuth) [deg]: from the front right and a little above, so that a vertical
+#: column, a horizontal upper arm and the forearm are all seen at an angle.
+VIEW = (22.0, -58.0)
 
 
-def axes(dim=2, ax=None, figsize=FIGSIZE):
-    """``ax`` if given, else a new 2-D (equal aspect) or 3-D axes in a figure of ``figsize``."""
+def _palette(png, colors=128):
+    """The PNG ``png`` (bytes) with 128 colours: the same line art, a third of the bytes."""
+    from PIL import Image
+
+    image = Image.open(io.BytesIO(png)).convert("RGB")
+    image = image.quantize(colors, method=Image.Quantize.MEDIANCUT, dither=Image.Dither.NONE)
+    out = io.BytesIO()
+    image.save(out, format="png", optimize=True)
+    return out.getvalue()
+
+
+def _screen_png(fig):
+    """The figure as IPython's inline backend shows it (tight box), as a palette PNG in base64."""
+    from IPython.core.pylabtools import print_figure
+
+    raw = print_figure(fig, "png", bbox_inches="tight")
+    if raw is None:  # an empty figure shows nothing
+        return None
+    return base64.b64encode(_palette(raw)).decode("ascii")
+
+
+class _PaletteCanvas(FigureCanvasAgg):
+    """An Agg canvas that saves palette PNGs: an animation's frames weigh a third."""
+
+    def print_png(self, filename_or_obj, *, metadata=None, pil_kwargs=None, **applied):
+        """Save a PNG; ``applied`` (dpi, facecolor, …) print_figure has already set on the figure."""
+        raw = io.BytesIO()
+        super().print_png(raw, metadata=metadata, pil_kwargs=pil_kwargs)
+        if hasattr(filename_or_obj, "write"):
+            filename_or_obj.write(_palette(raw.getvalue()))
+        else:
+            with open(filename_or_obj, "wb") as f:
+                f.write(_palette(raw.getvalue()))
+
+
+def _use_screen_figures():
+    """Screen resolution for every figure; in IPython's inline backend, figures stored as palette PNGs."""
+    mpl.rcParams["figure.dpi"] = SCREEN_DPI
+    backend = mpl.get_backend()
+    try:
+        from IPython import get_ipython
+    except ImportError:
+        return
+    shell = get_ipython()
+    if shell is None or not backend.startswith("module://matplotlib_inline"):
+        return
+    importlib.import_module(backend.removeprefix("module://"))  # it registers its PNG formatter now, not later
+    shell.display_formatter.formatters["image/png"].for_type(Figure, _screen_png)
+
+
+_use_screen_figures()
+
+
+def axes(dim=2, ax=None, figsize=FIGSIZE, fig=None):
+    """``ax`` if given, else a new 2-D (equal aspect) or 3-D axes (few ticks, the default view) in ``fig`` (default
+    a new pyplot figure of ``figsize``)."""
     if ax is not None:
         return ax
-    fig = plt.figure(figsize=figsize)
+    fig = fig or plt.figure(figsize=figsize)
     if dim == 3:
-        return fig.add_subplot(projection="3d")
+        ax = fig.add_subplot(projection="3d")
+        _style_3d(ax)
+        return ax
     ax = fig.add_subplot()
     ax.set_aspect("equal")
     ax.grid(True, alpha=0.3)
@@ -34,102 +115,429 @@ def _is_3d(ax):
     return getattr(ax, "name", "") == "3d"
 
 
-def frame(T, ax=None, scale=0.1, label=None, dim=None, alpha=1.0):
-    """Draw a coordinate frame T (4×4, or 3×3 at the origin): x red, y green, z blue (z left out in 2-D)."""
-    T = np.asarray(T, dtype=float)
-    if T.shape == (3, 3):
-        T = transforms.homogeneous(T)
-    T = transforms.check(T, "T")
-    ax = axes(dim or 3, ax)
-    o = T[:3, 3]
-    for k in range(3 if _is_3d(ax) else 2):
-        tip = o + scale * T[:3, k]
-        if _is_3d(ax):
-            ax.plot(*np.stack([o, tip]).T, color=AXIS_COLORS[k], lw=2, alpha=alpha)
-        else:
-            ax.annotate("", xy=tip[:2], xytext=o[:2], arrowprops=dict(arrowstyle="->", color=AXIS_COLORS[k],
-                                                                       lw=1.5, alpha=alpha))
-    if label:
-        pos = o + 0.6 * scale * (T[:3, 0] + T[:3, 1])
-        if _is_3d(ax):
-            ax.text(*pos, label, fontsize=9)
-        else:
-            ax.text(*pos[:2], label, fontsize=9)
-    return ax
+def _style_3d(ax, ticks=4):
+    """Few ticks on each axis, small tick labels close to the axis, the default view."""
+    for axis in (ax.xaxis, ax.yaxis, ax.zaxis):
+        axis.set_major_locator(MaxNLocator(ticks))
+    ax.tick_params(labelsize=7, pad=0)
+    ax.view_init(*VIEW)
 
 
-def _reach(arm):
-    """A length that scales the drawing: the sum of the arm's link lengths (and offsets, in 3-D), at least 0.2 m."""
-    lengths = [abs(link.a) + (0.0 if arm.planar else abs(link.d)) for link in arm.links]
-    lengths.append(np.linalg.norm(arm.tool[:3, 3]))
-    prismatic = [link.qlim[1] for link in arm.links if not link.revolute and link.qlim is not None]
-    return max(sum(lengths) + sum(abs(p) for p in prismatic), 0.2)
-
-
-def _set_cube(ax, center, half, unit=" [m]"):
+def _cube(ax, center, half, unit=" [m]", ticks=4):
+    """Equal axes: the cube of half-width ``half`` about ``center``, named axes, few ticks, the default view."""
     for setter, c in zip((ax.set_xlim, ax.set_ylim, ax.set_zlim), center, strict=True):
         setter(c - half, c + half)
-    ax.set_box_aspect((1, 1, 1))
-    ax.set_xlabel("x" + unit)
-    ax.set_ylabel("y" + unit)
-    ax.set_zlabel("z" + unit)
+    ax.set_box_aspect((1, 1, 1), zoom=1.1)
+    for setter, name in zip((ax.set_xlabel, ax.set_ylabel, ax.set_zlabel), "xyz", strict=True):
+        setter(name + unit, fontsize=8, labelpad=-4)
+    _style_3d(ax, ticks)
 
 
-def arm(robot, q, ax=None, frames=True, color=LINK_COLOR, label=None, alpha=1.0, limits=True, lw=4):
-    """Draw ``robot`` at configuration ``q``: links, joints, base and end-effector, with frames 0 … n, e.
+def _square(ax, center, half):
+    """Equal 2-D axes: the square of half-width ``half`` about ``center``, named in metres."""
+    ax.set_xlim(center[0] - half, center[0] + half)
+    ax.set_ylim(center[1] - half, center[1] + half)
+    ax.set_aspect("equal")
+    ax.set_xlabel("x [m]")
+    ax.set_ylabel("y [m]")
 
-    A planar arm is drawn in the x–y plane, any other in 3-D. ``limits`` fixes the view to the arm's reach,
-    so a sequence of drawings (or a slider) does not rescale.
-    """
-    q = robot.check_q(q)
-    if q.ndim != 1:
-        raise ValueError(f"plot.arm draws one configuration; got q of shape {q.shape}")
-    dim = 2 if robot.planar else 3
-    ax = axes(dim, ax)
-    pts, body = robot.points(q), robot.skeleton(q)
-    T = robot.fkine_all(q)
-    reach = _reach(robot)
+
+def _fit(ax, points, margin=1.15, ticks=4):
+    """Equal axes around ``points`` (k, 3): a cube in 3-D, a square in 2-D."""
+    points = np.asarray(points, dtype=float).reshape(-1, 3)
+    points = points[np.all(np.isfinite(points), axis=1)]
+    lo, hi = points.min(axis=0), points.max(axis=0)
     if _is_3d(ax):
-        ax.plot(*body.T, "-", color=color, lw=lw, alpha=alpha, label=label)
-        ax.plot(*pts[:-1].T, "o", color=color, ms=6, mfc="white", alpha=alpha)
-        ax.scatter(*pts[-1], color="tab:orange", s=30, zorder=5)
-        if limits:
-            _set_cube(ax, robot.base[:3, 3] + [0, 0, 0.25 * reach], 0.75 * reach)
+        _cube(ax, (lo + hi) / 2, margin * max(np.max(hi - lo) / 2, 1e-3), ticks=ticks)
     else:
-        ax.plot(body[:, 0], body[:, 1], "-", color=color, lw=lw, alpha=alpha, label=label)
-        ax.plot(pts[:-1, 0], pts[:-1, 1], "o", color=color, ms=7, mfc="white", alpha=alpha)
-        ax.plot(*pts[0, :2], marker="s", color="k", ms=10)
-        ax.plot(*pts[-1, :2], marker="o", color="tab:orange", ms=6)
-        if limits:
-            ax.set_xlim(-1.1 * reach, 1.1 * reach)
-            ax.set_ylim(-1.1 * reach, 1.1 * reach)
-        ax.set_xlabel("x [m]")
-        ax.set_ylabel("y [m]")
-    if frames:
-        scale = 0.15 * reach
-        for i in range(robot.n + 1):
-            frame(T[i], ax, scale=scale, label=str(i + robot.first_joint - 1), alpha=0.8 * alpha)
-        if not np.allclose(robot.tool, np.eye(4)):
-            frame(T[-1] @ robot.tool, ax, scale=scale, label="e", alpha=0.8 * alpha)
+        _square(ax, (lo + hi)[:2] / 2, margin * max(np.max(hi[:2] - lo[:2]) / 2, 1e-3))
+
+
+def _line(ax, points, *fmt, **kwargs):
+    """A line through ``points`` (k, 3) in ``ax`` (2-D: x, y only); NaN rows break it into pieces."""
+    points = np.asarray(points, dtype=float)
+    if _is_3d(ax):
+        return ax.plot(*points.T, *fmt, **kwargs)[0]
+    return ax.plot(points[:, 0], points[:, 1], *fmt, **kwargs)[0]
+
+
+def _move(line, points):
+    """Give ``line`` (made by :func:`_line`) new ``points`` (k, 3)."""
+    points = np.asarray(points, dtype=float)
+    if hasattr(line, "set_data_3d"):
+        line.set_data_3d(*points.T)
+    else:
+        line.set_data(points[:, 0], points[:, 1])
+
+
+def _xyz(points):
+    """Points (k, 2 or 3) as (k, 3), z = 0 for planar ones."""
+    points = np.asarray(points, dtype=float)
+    return np.hstack([points, np.zeros((len(points), 3 - points.shape[1]))])
+
+
+def _text(ax, position, label, **kwargs):
+    """A text at ``position`` (3,) in ``ax`` (2-D: x, y)."""
+    if _is_3d(ax):
+        return ax.text(*position, label, **kwargs)
+    return ax.text(*position[:2], label, **kwargs)
+
+
+def _place(text, position):
+    """Move a text made by :func:`_text` to ``position`` (3,)."""
+    if hasattr(text, "set_position_3d"):
+        text.set_position_3d(position)
+    else:
+        text.set_position(position[:2])
+
+
+def _span(robot):
+    """The length that scales a drawing of ``robot``: its reach [m] (1 m for an arm of no length)."""
+    return robot.reach() or 1.0
+
+
+_GAP = np.full((1, 3), np.nan)
+
+
+def _arrows(origins, vectors, sides, head=0.22):
+    """One polyline of arrows origin → origin + vector, each head in the plane of its vector and side: (7k, 3)."""
+    origins, vectors, sides = (np.asarray(a, dtype=float).reshape(-1, 3) for a in (origins, vectors, sides))
+    tips = origins + vectors
+    length = np.linalg.norm(vectors, axis=1, keepdims=True)
+    unit = vectors / np.where(length > 0, length, 1.0)
+    side = sides - np.sum(sides * unit, axis=1, keepdims=True) * unit
+    side /= np.maximum(np.linalg.norm(side, axis=1, keepdims=True), 1e-12)
+    back = head * length * (math.cos(0.45) * unit)
+    out = head * length * (math.sin(0.45) * side)
+    gap = np.broadcast_to(_GAP, origins.shape)
+    pieces = [origins, tips, gap, tips - back + out, tips, tips - back - out, gap]
+    return np.stack(pieces, axis=1).reshape(-1, 3)
+
+
+class FrameDrawing:
+    """Coordinate frames drawn as arrows (x red, y green, z blue; z left out in 2-D), labelled; ``update(T)``.
+
+    ``T`` is one frame (4 × 4, or 3 × 3 at the origin) or a stack (k, 4, 4); ``labels`` one label (or None) per
+    frame, written beside its origin; ``axis_names`` names each axis at its tip (3-D: e.g. x', y', z');
+    ``shown`` the axes drawn (0, 1, 2 for x, y, z).
+    """
+
+    def __init__(self, ax, T, scale=0.1, labels=(), alpha=1.0, axis_names=(), lw=1.5, shown=(0, 1, 2)):
+        self.ax, self.scale = ax, scale
+        T = self._frames(T)
+        self.shown = [j for j in shown if j < (3 if _is_3d(ax) else 2)]
+        self.lines = [_line(ax, self._axis(T, j), "-", color=AXIS_COLORS[j], lw=lw, alpha=alpha,
+                            solid_capstyle="round") for j in self.shown]
+        self.labels = [(k, _text(ax, self._beside(T[k]), label, fontsize=8, ha="center", va="center", alpha=alpha,
+                                 bbox=_LABEL_BOX)) for k, label in enumerate(labels) if label]
+        self.names = [_text(ax, T[0, :3, 3] + 1.12 * scale * T[0, :3, j], name, fontsize=9, ha="center",
+                            va="center", alpha=alpha) for j, name in enumerate(axis_names or ())]
+
+    @staticmethod
+    def _frames(T):
+        T = np.asarray(T, dtype=float)
+        if T.shape == (3, 3):
+            T = transforms.homogeneous(T)
+        return transforms.check(T, "T").reshape(-1, 4, 4)
+
+    def _axis(self, T, j):
+        return _arrows(T[:, :3, 3], self.scale * T[:, :3, j], T[:, :3, 1 if j == 0 else 0])
+
+    def _beside(self, T):
+        """Where a frame's label goes: off its origin, opposite to its axes, so the arrows stay clear."""
+        away = -(T[:3, 0] + T[:3, 1] + (T[:3, 2] if _is_3d(self.ax) else 0.0))
+        return T[:3, 3] + 0.4 * self.scale * away / max(np.linalg.norm(away), 1e-12)
+
+    def update(self, T):
+        """Move the frames (and their labels) to ``T``."""
+        T = self._frames(T)
+        for j, line in zip(self.shown, self.lines, strict=True):
+            _move(line, self._axis(T, j))
+        for k, text in self.labels:
+            _place(text, self._beside(T[k]))
+        for j, text in enumerate(self.names):
+            _place(text, T[0, :3, 3] + 1.12 * self.scale * T[0, :3, j])
+
+    @property
+    def artists(self):
+        """The lines and texts, for a view that redraws only what moves."""
+        return [*self.lines, *(text for _, text in self.labels), *self.names]
+
+
+def frame(T, ax=None, scale=0.1, label=None, dim=None, alpha=1.0):
+    """Draw a coordinate frame T (4×4, or 3×3 at the origin): x red, y green, z blue (z left out in 2-D)."""
+    ax = axes(dim or 3, ax)
+    FrameDrawing(ax, T, scale=scale, labels=[label], alpha=alpha)
     return ax
 
 
-def solutions(robot, sols, ax=None, z_axes=(), scale=0.25):
-    """All the IK solutions of one target on one figure: one colour and legend entry each (book Fig. 2.27).
+def _label_groups(origins, names, tol):
+    """One label per group of frames with the same origin, e.g. '3, 4, 5' on the first of them, None on the rest."""
+    labels = list(names)
+    for k in range(len(origins)):
+        if labels[k] is None:
+            continue
+        same = [j for j in range(k + 1, len(origins)) if np.linalg.norm(origins[j] - origins[k]) < tol]
+        labels[k] = ", ".join([names[k], *(names[j] for j in same)])
+        for j in same:
+            labels[j] = None
+    return labels
 
-    Each is drawn thinner than the one before, so coinciding links show as stripes; ``z_axes`` lists frames
-    i whose axis z_i (the axis of joint i+1) is drawn as an arrow in the solution's colour.
+
+class ArmDrawing:
+    """``robot`` drawn at ``q``, as :func:`arm` draws it; ``update(q)`` moves every artist to another q.
+
+    Links (grey), joints (white dots), the end-effector (orange), in 3-D the joint axes as long thin dash-dotted
+    lines through each joint (z_{i-1} for joint i), and the frames 0 … n (and e, for a tool) with one label per
+    origin: frames that share an origin (a spherical wrist) share one label, '3, 4, 5'. ``limits`` fixes the view
+    to the arm's reach (equal axes), so that it does not rescale as the arm moves.
+    """
+
+    def __init__(self, robot, ax, q, frames=True, color=LINK_COLOR, label=None, alpha=1.0, lw=4, joint_axes=True,
+                 frame_scale=None, limits=False):
+        self.robot, self.ax = robot, ax
+        self.axis_length = 0.22 * _span(robot)
+        q = self._check(q)
+        T, body = robot.fkine_all(q), robot.skeleton(q)
+        self.links = _line(ax, body, "-", color=color, lw=lw, alpha=alpha, label=label, solid_capstyle="round")
+        self.joints = _line(ax, T[:, :3, 3], "o", ls="", color=color, ms=5, mfc="white", alpha=alpha)
+        self.tip = _line(ax, body[-1:], "o", ls="", color="tab:orange", ms=6, alpha=alpha)
+        self.axes = None
+        if joint_axes and _is_3d(ax):
+            self.axes = _line(ax, self._joint_axes(q, T), "-.", color=JOINT_AXIS_COLOR, lw=0.9, alpha=alpha)
+        if not _is_3d(ax):
+            ax.plot(*robot.base[:2, 3], marker="s", color="k", ms=9, alpha=alpha)
+        self.frames = None
+        if frames:
+            T = self._with_tool(T)
+            names = [str(i + robot.first_joint - 1) for i in range(robot.n + 1)] + ["e"] * (len(T) - robot.n - 1)
+            labels = _label_groups(T[:, :3, 3], names, 1e-6 * _span(robot))
+            self.frames = FrameDrawing(ax, T, scale=frame_scale or 0.12 * _span(robot), labels=labels,
+                                       alpha=0.85 * alpha, lw=1.2)
+        if limits:
+            _arm_view(robot, ax)
+
+    def _check(self, q):
+        q = self.robot.check_q(q)
+        if q.ndim != 1:
+            raise ValueError(f"plot.arm draws one configuration; got q of shape {q.shape}")
+        return q
+
+    def _with_tool(self, T):
+        if np.allclose(self.robot.tool, np.eye(4)):
+            return T
+        return np.concatenate([T, (T[-1] @ self.robot.tool)[None]])
+
+    def _joint_axes(self, q, T):
+        """Segments along z_{i-1} through each joint i, past both ends of its offset d_i: one NaN-broken line."""
+        d = np.array([link.d for link in self.robot.links]) + np.where(self.robot.revolute, 0.0, q)
+        o, z = T[:-1, :3, 3], T[:-1, :3, 2]
+        start = o + (np.minimum(d, 0.0) - self.axis_length)[:, None] * z
+        end = o + (np.maximum(d, 0.0) + self.axis_length)[:, None] * z
+        gap = np.broadcast_to(_GAP, o.shape)
+        return np.stack([start, end, gap], axis=1).reshape(-1, 3)
+
+    def update(self, q):
+        """Move the drawing to configuration ``q``."""
+        q = self._check(q)
+        T, body = self.robot.fkine_all(q), self.robot.skeleton(q)
+        _move(self.links, body)
+        _move(self.joints, T[:, :3, 3])
+        _move(self.tip, body[-1:])
+        if self.axes is not None:
+            _move(self.axes, self._joint_axes(q, T))
+        if self.frames is not None:
+            self.frames.update(self._with_tool(T))
+
+    @property
+    def artists(self):
+        """Every artist that moves with q."""
+        moving = [self.links, self.joints, self.tip] + ([self.axes] if self.axes is not None else [])
+        return moving + (self.frames.artists if self.frames is not None else [])
+
+
+def _arm_view(robot, ax):
+    """Fix the view to the arm's reach, so a sequence of drawings (or a slider) does not rescale."""
+    span = _span(robot)
+    if _is_3d(ax):
+        _cube(ax, robot.base[:3, 3] + [0, 0, 0.2 * span], 0.6 * span)  # a stretched arm may overhang it
+    else:
+        _square(ax, robot.base[:2, 3], 1.1 * span)
+
+
+def arm(robot, q, ax=None, frames=True, color=LINK_COLOR, label=None, alpha=1.0, limits=True, lw=4,
+        joint_axes=True, frame_scale=None):
+    """Draw ``robot`` at configuration ``q``: links, joints, base and end-effector, joint axes, frames 0 … n, e.
+
+    Parameters
+    ----------
+    robot : SerialArm
+    q : array_like, shape (n,)
+        One configuration [rad, m].
+    ax : matplotlib axes, optional
+        2-D for a planar arm, 3-D for any other; made when not given.
+    frames : bool
+        Draw the DH frames (small, one label per origin).
+    color, label, alpha, lw
+        Of the links (``label`` enters a legend).
+    limits : bool
+        Fix the view to the arm's reach (equal axes), so a sequence of drawings does not rescale.
+    joint_axes : bool
+        Draw each joint's axis as a long thin line (3-D).
+    frame_scale : float, optional
+        Length of the frame arrows [m]; default 12 % of the reach.
+
+    Returns
+    -------
+    matplotlib axes
+
+    Raises
+    ------
+    ValueError
+        When q is not one configuration of n joint values.
     """
     ax = axes(2 if robot.planar else 3, ax)
-    if _is_3d(ax):
-        ax.computed_zorder = False  # keep the drawing order
-    for k, (q, label) in enumerate(zip(sols.q, sols.labels, strict=True)):
-        arm(robot, q, ax=ax, frames=False, color=f"C{k}", label=label, lw=10 - 8 * k / len(sols))
-        for T in robot.fkine_all(q)[list(z_axes)]:
-            if _is_3d(ax):
-                ax.quiver(*T[:3, 3], *(scale * T[:3, 2]), color=f"C{k}", lw=2)
-    ax.legend(fontsize=8, loc="upper left")
+    ArmDrawing(robot, ax, q, frames=frames, color=color, label=label, alpha=alpha, lw=lw, joint_axes=joint_axes,
+               frame_scale=frame_scale, limits=limits)
     return ax
+
+
+def _arc(center, start, normal, angle, radius, samples=24):
+    """Points of the arc about ``normal`` through ``center``, from direction ``start`` by ``angle``: (samples, 3)."""
+    side = np.cross(normal, start)
+    s = np.linspace(0.0, angle, samples)[:, None]
+    return center + radius * (np.cos(s) * start + np.sin(s) * side)
+
+
+def dh(robot, q, ax=None, names=None, scale=None):
+    """The DH parameters drawn on the arm (Sec. 2.8.2, Fig. 2.17): for each link i, the axes z_{i-1}, x_{i-1}, z_i,
+    x_i, the offset d_i along z_{i-1}, the common normal a_i along x_i, the angle ϑ_i about z_{i-1} and α_i about x_i.
+
+    Parameters
+    ----------
+    robot : SerialArm
+    q : array_like, shape (n,)
+        The configuration drawn [rad, m]: ϑ_i (revolute) or d_i (prismatic) include q_i.
+    ax : 3-D matplotlib axes, optional
+    names : sequence of str, optional
+        Names of frames 0 … n, e.g. ``("i-1", "i")`` for one generic link; default the joint numbering.
+    scale : float, optional
+        Length of the axis arrows [m]; default a quarter of the reach.
+
+    Returns
+    -------
+    matplotlib axes (3-D)
+
+    Examples
+    --------
+    >>> from robmod.arm import Link, SerialArm
+    >>> ax = dh(SerialArm([Link(a=0.5, alpha=np.pi / 3, d=0.3)]), [0.8], names=("i-1", "i"))
+    """
+    q = robot.check_q(q)
+    ax = axes(3, ax, figsize=(6.5, 6.5))
+    names = list(names or [str(i + robot.first_joint - 1) for i in range(robot.n + 1)])
+    scale = scale or 0.25 * _span(robot)
+    ArmDrawing(robot, ax, q, frames=False, alpha=0.3, lw=6)
+    T = robot.fkine_all(q)
+    drawn = [T[:, :3, 3]]
+    for k, link in enumerate(robot.links):
+        drawn.append(_dh_link(ax, T[k], T[k + 1], link, q[k], names[k], names[k + 1], scale))
+    for k, name in enumerate(names):
+        FrameDrawing(ax, T[k], scale=scale, lw=1.8, shown=(0, 2))
+        for j, other in ((0, 2), (2, 0)):  # x_i beside its tip, z_i too, each pushed off the other axis
+            where = T[k, :3, 3] + scale * (1.2 * T[k, :3, j] - 0.25 * T[k, :3, other])
+            _text(ax, where, f"${'xz'[j // 2]}_{{{name}}}$", fontsize=11, color=AXIS_COLORS[j], ha="center",
+                  va="center", bbox=_LABEL_BOX)
+        drawn.append(T[k, :3, 3] + scale * T[k, :3, :3].T)
+    _fit(ax, np.concatenate(drawn), margin=1.3)
+    return ax
+
+
+def _dh_link(ax, F0, F1, link, q, prev, name, scale):
+    """The four parameters of one link between frames F0 (i-1) and F1 (i); returns the points drawn (k, 3)."""
+    o0, x0, z0 = F0[:3, 3], F0[:3, 0], F0[:3, 2]
+    o1, x1, z1 = F1[:3, 3], F1[:3, 0], F1[:3, 2]
+    d = link.d + (0.0 if link.revolute else q)
+    theta = link.theta + (q if link.revolute else 0.0)
+    foot = o0 + d * z0  # O_{i'}: where the common normal meets z_{i-1}
+    note = dict(fontsize=12, ha="center", va="center", bbox=_LABEL_BOX)
+    if abs(d) > 1e-9:
+        _line(ax, np.stack([o0, foot]), "--", color="k", lw=1.2)
+        _text(ax, (o0 + foot) / 2 - 0.3 * scale * x0, f"$d_{{{name}}}$", **note)
+    if abs(link.a) > 1e-9:
+        _line(ax, np.stack([foot, o1]), "-", color="k", lw=2.2)
+        _text(ax, (foot + o1) / 2 - 0.25 * scale * z0, f"$a_{{{name}}}$", **note)
+    _text(ax, foot + 0.2 * scale * (z0 - x1), f"$O_{{{name}'}}$", fontsize=9, color="0.3", ha="center")
+    if abs(theta) > 1e-9:
+        _line(ax, np.stack([foot, foot + 0.8 * scale * x0]), ":", color=AXIS_COLORS[0], lw=1.2)  # x_{i-1} at O_i'
+        arc = _arc(foot, x0, z0, theta, 0.55 * scale)
+        _line(ax, arc, "-", color="tab:purple", lw=1.5)
+        _text(ax, foot + 1.45 * (arc[len(arc) // 2] - foot), f"$\\vartheta_{{{name}}}$", color="tab:purple", **note)
+    if abs(link.alpha) > 1e-9:
+        _line(ax, np.stack([o1, o1 + 0.8 * scale * z0]), ":", color=AXIS_COLORS[2], lw=1.2)  # z_{i-1} at O_i
+        arc = _arc(o1, z0, x1, link.alpha, 0.55 * scale)
+        _line(ax, arc, "-", color="tab:brown", lw=1.5)
+        _text(ax, o1 + 1.45 * (arc[len(arc) // 2] - o1), f"$\\alpha_{{{name}}}$", color="tab:brown", **note)
+    return np.stack([foot, o1, o0 + scale * z0, o1 + scale * z1])
+
+
+def solutions(robot, sols, target=None, z_axes=(), scale=0.25, ncols=4, size=2.8, title=None):
+    """All the IK solutions of one target, one small subplot each, titled with its label (book Fig. 2.27).
+
+    Every subplot has the same view and limits and equal axes; each shows the target: its frame (``target``
+    4 × 4, by default T_e of the first solution when all end in the same orientation) or its point (default p_e
+    when they differ, as for a position-only problem). ``z_axes`` lists frames i whose axis z_i (the axis of
+    joint i+1) is drawn as a blue arrow of length ``scale`` [m], so a flipped joint axis shows.
+
+    Parameters
+    ----------
+    robot : SerialArm
+    sols : ik.Solutions
+        ``q`` (k, n) and ``labels``.
+    target : array_like, shape (4, 4) or (2,) or (3,), optional
+    z_axes : sequence of int
+    scale : float
+    ncols : int
+        Subplots per row.
+    size : float
+        Side of one subplot [in].
+    title : str, optional
+        The figure's title.
+
+    Returns
+    -------
+    matplotlib Figure
+    """
+    q = robot.check_q(np.asarray(sols.q))
+    Te = robot.fkine(q)
+    if target is None:
+        same = np.allclose(Te[:, :3, :3], Te[0, :3, :3], atol=1e-6)
+        target = Te[0] if same else Te[0, :3, 3]
+    target = np.asarray(target, dtype=float)
+    point = target[:3, 3] if target.shape == (4, 4) else np.r_[target, 0.0][:3]
+    ncols = min(ncols, len(q))
+    nrows = -(-len(q) // ncols)
+    dim = 2 if robot.planar else 3
+    fig = plt.figure(figsize=(size * ncols, size * nrows + (0.4 if title else 0.1)))
+    body = np.concatenate([robot.skeleton(q).reshape(-1, 3), point[None]])
+    for k, (qk, label) in enumerate(zip(q, sols.labels, strict=True)):
+        ax = fig.add_subplot(nrows, ncols, k + 1, **({"projection": "3d"} if dim == 3 else {}))
+        ArmDrawing(robot, ax, qk, frames=False, lw=3)
+        for T in robot.fkine_all(qk)[list(z_axes)]:
+            _line(ax, _arrows(T[:3, 3], scale * T[:3, 2], T[:3, 0]), "-", color=AXIS_COLORS[2], lw=2)
+        if target.shape == (4, 4):
+            FrameDrawing(ax, target, scale=0.6 * scale, labels=["target"], lw=1.2)
+        else:
+            _line(ax, point[None], "x", color="k", ms=9, mew=2)
+        _fit(ax, body, margin=1.2, ticks=3)
+        if dim == 2:
+            ax.grid(True, alpha=0.3)
+            ax.tick_params(labelsize=8)
+        ax.set_title(label, fontsize=9)
+    if title:
+        fig.suptitle(title, fontsize=10)
+    fig.tight_layout()
+    return fig
 
 
 def workspace(robot, samples=20000, seed=0, ax=None, color="tab:blue"):
@@ -140,8 +548,7 @@ def workspace(robot, samples=20000, seed=0, ax=None, color="tab:blue"):
     ax = axes(dim, ax)
     if _is_3d(ax):
         ax.scatter(*p.T, s=1, alpha=0.2, color=color)
-        reach = _reach(robot)
-        _set_cube(ax, robot.base[:3, 3], reach)
+        _cube(ax, robot.base[:3, 3], _span(robot))
     else:
         ax.scatter(p[:, 0], p[:, 1], s=1, alpha=0.2, color=color)
         ax.set_xlabel("x [m]")
@@ -149,37 +556,85 @@ def workspace(robot, samples=20000, seed=0, ax=None, color="tab:blue"):
     return ax
 
 
+class RotationDrawing(FrameDrawing):
+    """The frame rotated by R (solid, its axes named) over the reference frame (faint), on the unit cube."""
+
+    def __init__(self, ax, R, label="R", reference=True, axis_names=("x'", "y'", "z'")):
+        if reference:
+            FrameDrawing(ax, np.eye(3), scale=1.0, alpha=0.25)
+        super().__init__(ax, R, scale=1.0, labels=[label], axis_names=axis_names, lw=2)
+        _cube(ax, np.zeros(3), 1.15, unit="")
+
+
 def rotation(R, ax=None, label="R", reference=True, axis_names=("x'", "y'", "z'")):
     """Draw the frame rotated by R (solid, its axes named) over the reference frame (faint), both at the origin."""
     ax = axes(3, ax)
-    if reference:
-        frame(np.eye(3), ax, scale=1.0, alpha=0.25)
-    frame(R, ax, scale=1.0, label=label)
-    R = np.asarray(R, dtype=float)[:3, :3]
-    for j, name in enumerate(axis_names or ()):
-        ax.text(*(1.1 * R[:, j]), name, fontsize=10)
-    _set_cube(ax, np.zeros(3), 1.1, unit="")
+    RotationDrawing(ax, R, label=label, reference=reference, axis_names=axis_names)
     return ax
+
+
+def _unit_shape(dim):
+    """The unit circle (2, 121), or the unit sphere as NaN-separated meridians and parallels (3, k)."""
+    s = np.linspace(0, 2 * np.pi, 121 if dim == 2 else 49)
+    if dim == 2:
+        return np.stack([np.cos(s), np.sin(s)])
+    rings = [np.stack([np.cos(lon) * np.sin(s), np.sin(lon) * np.sin(s), np.cos(s)])
+             for lon in np.linspace(0, np.pi, 6, endpoint=False)]
+    rings += [np.stack([np.sin(lat) * np.cos(s), np.sin(lat) * np.sin(s), np.full_like(s, np.cos(lat))])
+              for lat in np.linspace(0, np.pi, 7)[1:-1]]
+    gap = np.full((3, 1), np.nan)
+    return np.concatenate([piece for ring in rings for piece in (ring, gap)], axis=1)
+
+
+class EllipseDrawing:
+    """An ellipse (2-D) or ellipsoid (3-D, a wireframe) with semi-axes lengths[i] U[:, i] about ``center``, and
+    its axes; ``update(center, U, lengths)`` moves it."""
+
+    def __init__(self, ax, center, U, lengths, color="tab:purple", alpha=0.8, label=None):
+        self.dim = 3 if _is_3d(ax) else 2
+        self.unit = _unit_shape(self.dim)
+        curve, axes_ = self._points(center, U, lengths)
+        self.curve = _line(ax, curve, "-", color=color, alpha=alpha * (0.45 if self.dim == 3 else 1.0),
+                           lw=0.6 if self.dim == 3 else 1.5, label=label)
+        self.axes = _line(ax, axes_, "-", color=color, lw=0.8, alpha=alpha)
+
+    def _points(self, center, U, lengths):
+        center = np.asarray(center, dtype=float)[: self.dim]
+        U, lengths = np.asarray(U, dtype=float), np.asarray(lengths, dtype=float)
+        A = np.zeros((self.dim, self.dim))
+        A[: U.shape[0], : U.shape[1]] = U * lengths  # a degenerate direction (fewer axes than dims) stays flat
+        curve = (center[:, None] + A @ self.unit).T
+        gap = np.full((self.dim, self.dim), np.nan)
+        ends = np.stack([center - A.T, center + A.T, gap], axis=1).reshape(-1, self.dim)
+        return _xyz(curve), _xyz(ends)
+
+    def update(self, center, U, lengths):
+        """Move the ellipse to a new centre, directions U (columns) and semi-axis lengths."""
+        curve, axes_ = self._points(center, U, lengths)
+        _move(self.curve, curve)
+        _move(self.axes, axes_)
+
+    @property
+    def artists(self):
+        """The curve and the axes."""
+        return [self.curve, self.axes]
 
 
 def ellipse(center, U, lengths, ax=None, color="tab:purple", alpha=0.8, label=None):
     """Draw the ellipse (2-D) or ellipsoid (3-D) centred at ``center`` with semi-axes lengths[i] U[:, i]."""
-    center, U, lengths = np.asarray(center, float), np.asarray(U, float), np.asarray(lengths, float)
-    dim = U.shape[0]
-    ax = axes(dim, ax)
-    if dim == 2:
-        t = np.linspace(0, 2 * np.pi, 120)
-        pts = center[:2, None] + U @ (lengths[:, None] * np.stack([np.cos(t), np.sin(t)]))
-        ax.plot(pts[0], pts[1], color=color, alpha=alpha, label=label)
-        for i in range(2):
-            tip = lengths[i] * U[:, i]
-            ax.plot(*np.stack([center[:2] - tip, center[:2] + tip]).T, color=color, lw=0.8, alpha=alpha)
-        return ax
-    u, v = np.meshgrid(np.linspace(0, 2 * np.pi, 24), np.linspace(0, np.pi, 12))
-    sphere = np.stack([np.cos(u) * np.sin(v), np.sin(u) * np.sin(v), np.cos(v)])
-    pts = center[:, None, None] + np.einsum("ij,jkl->ikl", U * lengths, sphere)
-    ax.plot_wireframe(*pts, color=color, alpha=0.35 * alpha, lw=0.5, label=label)
+    ax = axes(np.shape(U)[0], ax)
+    EllipseDrawing(ax, center, U, lengths, color=color, alpha=alpha, label=label)
     return ax
+
+
+def ellipse_axes(robot, J, scale=0.3, force=False):
+    """Directions U and drawn semi-axes of the velocity ellipsoid of J (scale σ_i, Sec. 3.9), or with ``force=True``
+    of the force ellipsoid (scale/σ_i; an infinite axis, σ = 0, drawn ten reaches of ``robot`` long)."""
+    if force:
+        U, lengths = statics.force_ellipsoid(J)
+        return U, np.where(np.isinf(lengths), 10 * _span(robot), scale * lengths)
+    U, lengths = differential.velocity_ellipsoid(J)
+    return U, scale * lengths
 
 
 def velocity_ellipse(robot, q, ax=None, task=None, scale=0.3, color="tab:purple", label=None, force=False):
@@ -189,16 +644,12 @@ def velocity_ellipse(robot, q, ax=None, task=None, scale=0.3, color="tab:purple"
     drawn to the edge of the figure). ``task`` picks the rows (default: planar_position for a planar arm,
     position otherwise); ``scale`` converts m/s per rad/s (or N per N m) into metres on the drawing.
     """
-    from . import statics  # the one force ellipsoid
-
     task = task or ("planar_position" if robot.planar else "position")
     J = differential.task_jacobian(robot.jacobian(q), task)
-    if force:
-        U, lengths = statics.force_ellipsoid(J)
-        lengths = np.where(np.isinf(lengths), 10 * _reach(robot) / scale, lengths)  # ∞: off the figure
-    else:
-        U, lengths = differential.velocity_ellipsoid(J)
-    return ellipse(robot.fkine(q)[:3, 3], U, scale * lengths, ax=ax, color=color, label=label)
+    ax = axes(J.shape[0], ax)
+    U, lengths = ellipse_axes(robot, J, scale, force)
+    EllipseDrawing(ax, robot.fkine(q)[:3, 3], U, lengths, color=color, label=label)
+    return ax
 
 
 def _time_axes(ax, ylabel, title=None):
@@ -209,91 +660,348 @@ def _time_axes(ax, ylabel, title=None):
         ax.set_title(title, fontsize=10)
 
 
-def clik_report(res, arm=None, title=None, log_errors=True):
-    """The textbook's CLIK figure (Sec. 3.7.7): joint positions, joint velocities, ‖e_P‖ and |e_O| (or w) over t.
+def _positive(y):
+    """y with the values ≤ 0 (an exact zero error) left out of a log plot."""
+    y = np.asarray(y, dtype=float)
+    return np.where(y > 0, y, np.nan)
 
-    With ``arm`` the joint limits of its robot file are drawn dashed on the joint positions.
-    Returns the figure (2 × 2 panels).
+
+def _decades(ys):
+    """Log-axis limits: whole decades around the positive values of ``ys`` after the first step, or None."""
+    values = np.concatenate([np.asarray(y, dtype=float)[1:] for y in ys])
+    values = values[np.isfinite(values) & (values > 0)]
+    if not values.size:
+        return None
+    lo, hi = np.floor(np.log10(values.min())), np.ceil(np.log10(values.max()))
+    return 10.0 ** lo, 10.0 ** max(hi, lo + 1)
+
+
+def _linear(ys, margin=0.06):
+    """Linear-axis limits around ``ys`` with a small margin."""
+    values = np.concatenate([np.asarray(y, dtype=float).ravel() for y in ys])
+    values = values[np.isfinite(values)]
+    lo, hi = values.min(), values.max()
+    pad = margin * max(hi - lo, 1e-9)
+    return lo - pad, hi + pad
+
+
+def _set_limits(ax, limits, keep=False):
+    """Set y-limits; with ``keep`` only when the data leave them or fill less than a third of them (a live
+    view then redraws its axes now and then, not at every step). True when they changed."""
+    if limits is None:
+        return False
+    lo, hi = limits
+    a, b = ax.get_ylim()
+    if keep:
+        log = ax.get_yscale() == "log"
+        size = (lambda u, v: math.log10(v / u)) if log else (lambda u, v: v - u)
+        if a <= lo and hi <= b and size(lo, hi) > size(a, b) / 3:
+            return False
+    ax.set_ylim(lo, hi)
+    return True
+
+
+_QUANTITIES = {"position_error": (r"$\|e_P\|$ [m]", "norm of the position error"),
+               "orientation_error_norm": (r"$|e_O|$ [rad]", "size of the orientation error"),
+               "w": (r"$w(q)$", "secondary objective")}
+
+
+class ClikReport:
+    """The textbook's CLIK figure (Sec. 3.7.7, Figs. 3.12–3.17) for ``res``; ``update(res)`` redraws it for another
+    run of the same arm and task (a gain slider), moving its lines. ``points`` caps the samples drawn per line (a
+    live view draws faster; None draws them all)."""
+
+    def __init__(self, res, arm=None, title=None, log_errors=True, sticks=13, w_unit=None, obstacle=None, fig=None,
+                 points=None):
+        self.arm, self.log, self.sticks, self.obstacle, self.points = arm, log_errors, sticks, obstacle, points
+        self.fig = fig or plt.figure(figsize=(12.0, 5.6) if arm is not None else (10.0, 6.0))
+        n = res.q.shape[1]
+        if arm is not None:
+            grid = self.fig.add_gridspec(2, 3, width_ratios=(1.15, 1, 1))
+            spatial = not arm.planar
+            self.stick_ax = self.fig.add_subplot(grid[:, 0], **({"projection": "3d"} if spatial else {}))
+            axs = [self.fig.add_subplot(grid[r, c]) for r in (0, 1) for c in (1, 2)]
+        else:
+            self.stick_ax = None
+            axs = list(self.fig.subplots(2, 2).flat)
+        self.q_ax, self.qdot_ax, self.e_ax, self.o_ax = axs
+        prismatic = arm is not None and not np.all(arm.revolute)
+        self.q_lines, self.qdot_lines = [], []
+        k = self._every(res)
+        for i in range(n):
+            line, = self.q_ax.plot(res.t[k], res.q[k, i], lw=1.3, label=f"$q_{{{i + 1}}}$")
+            self.q_lines.append(line)
+            self.qdot_lines.append(self.qdot_ax.plot(res.t[k], res.qdot[k, i], lw=1.3, color=line.get_color(),
+                                                     label=fr"$\dot q_{{{i + 1}}}$")[0])
+            if arm is not None and not np.isnan(arm.qlim[i, 0]):
+                for limit in arm.qlim[i]:
+                    self.q_ax.axhline(limit, ls="--", lw=0.8, color=line.get_color())
+        _time_axes(self.q_ax, "$q$ [rad], [m]" if prismatic else "$q$ [rad]", "joint positions")
+        _time_axes(self.qdot_ax, r"$\dot q$ [rad/s], [m/s]" if prismatic else r"$\dot q$ [rad/s]", "joint velocities")
+        for ax in (self.q_ax, self.qdot_ax):
+            ax.legend(fontsize=8, ncols=2 if n > 3 else 1, loc="best")
+        self.e_line, = self.e_ax.plot(res.t[k], self._err(res.position_error)[k], lw=1.3)
+        if log_errors:
+            self.e_ax.set_yscale("log")
+        _time_axes(self.e_ax, *_QUANTITIES["position_error"])
+        self.o_kind = self._fourth_panel(res, w_unit)
+        if self.stick_ax is not None:
+            self._draw_sticks(res)
+        self.title = self.fig.suptitle(title or f"{res.scheme} ({res.task})", fontsize=11)
+        self.fig.tight_layout()
+        self._limits(res, keep=False)
+
+    def _err(self, y):
+        return _positive(y) if self.log else y
+
+    def _every(self, res):
+        """The samples drawn: all, or every k-th (and the last) to stay within ``points``."""
+        n = len(res.t)
+        if self.points is None or n <= self.points:
+            return slice(None)
+        return np.unique(np.r_[np.arange(0, n, -(-n // self.points)), n - 1])
+
+    def _fourth_panel(self, res, w_unit):
+        """w(q) with a secondary objective, else the orientation error, else the free angle φ of a planar arm."""
+        ax = self.o_ax
+        k = self._every(res)
+        if res.w is not None:
+            self.o_line, = ax.plot(res.t[k], res.w[k], lw=1.3, color="tab:green")
+            _time_axes(ax, "$w(q)$" + (f" [{w_unit}]" if w_unit else ""), "secondary objective")
+            return "w"
+        if res.orientation:
+            self.o_line, = ax.plot(res.t[k], self._err(res.orientation_error_norm)[k], lw=1.3)
+            if self.log:
+                ax.set_yscale("log")
+            what = "angle between $R_e$ and $R_d$" if len(res.orientation) == 3 else r"$|\phi_d - \phi_e|$"
+            _time_axes(ax, _QUANTITIES["orientation_error_norm"][0], f"orientation error: {what}")
+            return "orientation"
+        if self.arm is not None and self.arm.planar:
+            self.o_line, = ax.plot(res.t[k], self._phi(res)[k], lw=1.3)
+            _time_axes(ax, r"$\phi$ [rad]", r"orientation $\phi$ (free: a position task)")
+            return "phi"
+        ax.axis("off")
+        ax.text(0.5, 0.5, "orientation free (a position task)", ha="center", va="center", transform=ax.transAxes)
+        self.o_line = None
+        return None
+
+    def _phi(self, res):
+        T = self.arm.fkine(res.q)
+        return np.unwrap(np.arctan2(T[:, 1, 0], T[:, 0, 0]))
+
+    def _fourth(self, res):
+        return {"w": lambda: res.w, "orientation": lambda: self._err(res.orientation_error_norm),
+                "phi": lambda: self._phi(res), None: lambda: None}[self.o_kind]()
+
+    def _instants(self, res):
+        return np.linspace(0, len(res.t) - 1, self.sticks).round().astype(int)
+
+    def _stick_data(self, res):
+        """The arm at the stick instants (k, m, 3), the desired and the actual tip paths (N, 3)."""
+        return (self.arm.skeleton(res.q[self._instants(res)]), _xyz(res.x_d[:, res.position]),
+                _xyz(res.x[:, res.position]))
+
+    def _draw_sticks(self, res):
+        ax = self.stick_ax
+        sticks, desired, actual = self._stick_data(res)
+        step = res.t[self._instants(res)[1]] - res.t[0]
+        self.desired = _line(ax, desired, "--", color="tab:blue", lw=1.2, label="desired path")
+        self.actual = _line(ax, actual, "-", color="tab:orange", lw=0.8, label="end-effector path")
+        self.stick_lines = [_line(ax, s, "-o", color=LINK_COLOR, lw=1.6, ms=2.5, alpha=a, mfc="white")
+                            for s, a in zip(sticks, np.linspace(0.2, 1.0, len(sticks)), strict=True)]
+        self.stick_lines[-1].set_label(f"arm every {step:.2g} s (faint: early)")
+        _line(ax, self.arm.base[None, :3, 3], "ks", ms=6)
+        if self.obstacle is not None:
+            c, r = self.obstacle
+            if _is_3d(ax):
+                _line(ax, _xyz(np.atleast_2d(c)), "o", color="tab:red", ms=8, label="obstacle")
+            else:
+                ax.add_patch(mpl.patches.Circle(c[:2], r, color="tab:red", alpha=0.45, label="obstacle"))
+        ax.legend(fontsize=7, loc="lower left")
+        ax.set_title("the arm along the path", fontsize=10)
+        if not _is_3d(ax):
+            ax.grid(True, alpha=0.3)
+        self._fit_sticks(res)
+
+    def _fit_sticks(self, res):
+        sticks, desired, actual = self._stick_data(res)
+        _fit(self.stick_ax, np.concatenate([sticks.reshape(-1, 3), desired, actual]), margin=1.08)
+
+    def _limits(self, res, keep):
+        """Fit every axis to the run (log axes: whole decades after the first step); True when one changed."""
+        changed = [_set_limits(self.q_ax, _linear([res.q]), keep), _set_limits(self.qdot_ax, _linear([res.qdot]), keep),
+                   _set_limits(self.e_ax, (_decades if self.log else _linear)([res.position_error]), keep)]
+        for ax in (self.q_ax, self.qdot_ax, self.e_ax, self.o_ax):
+            changed.append(ax.get_xlim() != (res.t[0], res.t[-1]))
+            ax.set_xlim(res.t[0], res.t[-1])
+        fourth = self._fourth(res)
+        if fourth is not None:
+            log = self.o_ax.get_yscale() == "log"
+            changed.append(_set_limits(self.o_ax, (_decades if log else _linear)([fourth]), keep))
+        return any(changed)
+
+    def update(self, res, title=None):
+        """Show another run ``res`` (same arm, task and grid length); True when an axis was rescaled (the whole
+        figure must be redrawn), False when only the lines moved."""
+        k = self._every(res)
+        for i, (a, b) in enumerate(zip(self.q_lines, self.qdot_lines, strict=True)):
+            a.set_data(res.t[k], res.q[k, i])
+            b.set_data(res.t[k], res.qdot[k, i])
+        self.e_line.set_data(res.t[k], self._err(res.position_error)[k])
+        if self.o_line is not None:
+            self.o_line.set_data(res.t[k], self._fourth(res)[k])
+        if title is not None:
+            self.title.set_text(title)
+        changed = self._limits(res, keep=True)
+        if self.stick_ax is not None:
+            sticks, desired, actual = self._stick_data(res)
+            _move(self.desired, desired)
+            _move(self.actual, actual)
+            for line, s in zip(self.stick_lines, sticks, strict=True):
+                _move(line, s)
+            if changed:
+                self._fit_sticks(res)
+        return changed
+
+    @property
+    def artists(self):
+        """The lines that change with the run, the title, and the legend drawn over the sticks."""
+        lines = [*self.q_lines, *self.qdot_lines, self.e_line] + ([self.o_line] if self.o_line is not None else [])
+        if self.stick_ax is not None:
+            lines += [self.desired, self.actual, *self.stick_lines, self.stick_ax.get_legend()]  # the legend on top
+        return [*lines, self.title]
+
+
+def clik_report(res, arm=None, title=None, log_errors=True, w_unit=None, obstacle=None):
+    """The textbook's CLIK figure (Sec. 3.7.7, Figs. 3.12–3.17): the arm along the path, q, q̇, ‖e_P‖ and |e_O| (or w).
+
+    Parameters
+    ----------
+    res : clik.Result
+    arm : SerialArm, optional
+        The arm of the run: with it a stick diagram (the arm drawn 13 times along the run, over the desired
+        path) and the joint limits of its robot file, dashed on the joint positions.
+    title : str, optional
+    log_errors : bool
+        Error norms on log axes, limited to the whole decades of the data after the first step.
+    w_unit : str, optional
+        The unit of the secondary objective w(q), for its axis.
+    obstacle : (center, radius), optional
+        Drawn in the stick diagram.
+
+    Returns
+    -------
+    matplotlib Figure
+        The stick diagram (with ``arm``) and 2 × 2 panels.
     """
-    fig, axs = plt.subplots(2, 2, figsize=(10, 7))
-    for i in range(res.q.shape[1]):
-        line, = axs[0, 0].plot(res.t, res.q[:, i], label=f"q{i + 1}")
-        axs[0, 1].plot(res.t, res.qdot[:, i], color=line.get_color(), label=f"q̇{i + 1}")
-        if arm is not None and not np.isnan(arm.qlim[i, 0]):
-            for limit in arm.qlim[i]:
-                axs[0, 0].axhline(limit, ls="--", lw=0.8, color=line.get_color())
-    prismatic = arm is not None and not all(link.revolute for link in arm.links)
-    _time_axes(axs[0, 0], "[rad], [m]" if prismatic else "[rad]", "joint positions")
-    _time_axes(axs[0, 1], "[rad/s], [m/s]" if prismatic else "[rad/s]", "joint velocities")
-    axs[0, 0].legend(fontsize=8)
-    axs[0, 1].legend(fontsize=8)
-    plot_err = axs[1, 0].semilogy if log_errors else axs[1, 0].plot
-    plot_err(res.t, np.maximum(res.position_error, 1e-16))
-    _time_axes(axs[1, 0], "[m]", "norm of the position error ‖e_P‖")
-    if res.w is not None:
-        axs[1, 1].plot(res.t, res.w)
-        _time_axes(axs[1, 1], "w(q)", "secondary objective")
-    else:
-        plot_o = axs[1, 1].semilogy if log_errors else axs[1, 1].plot
-        plot_o(res.t, np.maximum(res.orientation_error_norm, 1e-16))
-        _time_axes(axs[1, 1], "[rad]", "orientation error |e_O|")
-    fig.suptitle(title or f"{res.scheme} ({res.task})")
-    fig.tight_layout()
-    return fig
+    return ClikReport(res, arm, title, log_errors, w_unit=w_unit, obstacle=obstacle).fig
 
 
 def clik_compare(results, labels, quantity="position_error", ax=None, log=True):
-    """One quantity of several CLIK runs on one axes (e.g. the open-loop drift against the closed loop)."""
+    """One quantity of several CLIK runs on one axes (e.g. the open-loop drift against the closed loop).
+
+    ``quantity`` names a field of the results: ``position_error`` [m], ``orientation_error_norm`` [rad] or ``w``;
+    a log axis is limited to the whole decades of the data after the first step.
+    """
     ax = ax or plt.figure(figsize=(6, 3.5)).add_subplot()
-    for res, label in zip(results, labels, strict=True):
-        y = getattr(res, quantity)
-        (ax.semilogy if log else ax.plot)(res.t, np.maximum(y, 1e-16) if log else y, label=label)
-    _time_axes(ax, quantity.replace("_", " "))
+    ys = [np.asarray(getattr(res, quantity), dtype=float) for res in results]
+    for res, y, label in zip(results, ys, labels, strict=True):
+        ax.plot(res.t, _positive(y) if log else y, label=label, lw=1.3)
+    if log:
+        ax.set_yscale("log")
+        _set_limits(ax, _decades(ys))
+    ylabel, title = _QUANTITIES.get(quantity, (quantity.replace("_", " "), None))
+    _time_axes(ax, ylabel, title)
     ax.legend(fontsize=8)
     return ax
 
 
-def animate(robot, q, t=None, frames=40, path=None, obstacle=None, interval=None, figsize=(4.5, 4.5)):
-    """An animation of ``robot`` along the joint trajectory ``q`` (N, n): use ``HTML(anim.to_jshtml())``.
+def frame_indices(t, q, frames=24, events=()):
+    """Indices of ``frames`` samples of a motion: equal steps of time plus joint motion (fast motion gets more
+    frames), with the sample nearest to each event time among them. Returns a sorted int array."""
+    t, q = np.asarray(t, dtype=float), np.asarray(q, dtype=float)
+    motion = np.r_[0.0, np.cumsum(np.linalg.norm(np.diff(q, axis=0), axis=1))]
+    s = (t - t[0]) / max(t[-1] - t[0], 1e-12) + motion / max(motion[-1], 1e-12)
+    idx = np.minimum(np.searchsorted(s, np.linspace(0.0, s[-1], min(frames, len(t)))), len(t) - 1)
+    for te in events:
+        k = int(np.argmin(np.abs(t - te)))
+        idx[np.argmin(np.abs(idx - k))] = k
+    return np.unique(idx)
 
-    ``path`` (M, 2 or 3) is drawn as the desired path; ``obstacle`` = (center, radius) as a circle or sphere.
-    The figure is closed so that only the animation is shown; ``frames`` samples are taken along q.
+
+def animate(robot, q, t=None, frames=24, path=None, obstacle=None, events=(), interval=None, figsize=(3.4, 3.4),
+            dpi=72):
+    """An animation of ``robot`` along the joint trajectory ``q`` (N, n): show it with ``HTML(anim.to_jshtml())``.
+
+    Parameters
+    ----------
+    robot : SerialArm
+    q : array_like, shape (N, n)
+    t : array_like, shape (N,), optional
+        The time of each sample [s] (default 0, 1, 2, …); every frame is stamped with it.
+    frames : int
+        How many frames: at equal steps of time plus joint motion, so the fast parts get more of them.
+    path : array_like, shape (N, ≥2) or (M, ≥2), optional
+        The desired path, drawn dashed; with N rows (``res.x_d``) also the reference point x_d(t) of each frame.
+    obstacle : (center, radius), optional
+        A circle (2-D) or a point (3-D).
+    events : sequence of float or dict of float → str
+        Times [s] the text points to (e.g. where a joint peaks): the nearest samples are among the frames,
+        stamped in red (with the dict's label).
+    interval : float, optional
+        Milliseconds per frame; default the motion's duration over the number of frames.
+    figsize, dpi
+        24 frames of 3.4 in at 72 dpi weigh about 150 KB of HTML (at most 250 KB is the course's rule).
+
+    Returns
+    -------
+    matplotlib.animation.FuncAnimation
+        Its figure is not pyplot's, so only the animation is shown; frames are palette PNGs.
     """
     from matplotlib import animation
 
     q = robot.check_q(q)
-    idx = np.linspace(0, len(q) - 1, min(frames, len(q))).round().astype(int)
+    t = np.arange(len(q), dtype=float) if t is None else np.asarray(t, dtype=float)
+    labels = events if isinstance(events, dict) else dict.fromkeys(events, "")
+    idx = frame_indices(t, q, frames, labels)
+    marked = {int(np.argmin(np.abs(t - te))): label for te, label in labels.items()}
     dim = 2 if robot.planar else 3
-    ax = axes(dim, figsize=figsize)
-    fig = ax.figure
+    fig = Figure(figsize=figsize, dpi=dpi)  # not pyplot's: no inline figure besides the animation
+    _PaletteCanvas(fig)
+    ax = fig.add_subplot(**({"projection": "3d"} if dim == 3 else {}))
+    if dim == 2:
+        ax.grid(True, alpha=0.3)
+    reference = None
     if path is not None:
-        ax.plot(*np.asarray(path)[:, :dim].T, "--", color="tab:blue", lw=1)
+        path = np.asarray(path, dtype=float)
+        path3 = _xyz(path[:, :3])
+        _line(ax, path3, "--", color="tab:blue", lw=1)
+        if len(path) == len(q):
+            reference = _line(ax, path3[idx[:1]], "x", color="tab:blue", ms=8, mew=2)
     if obstacle is not None:
         c, r = obstacle
         if dim == 2:
-            ax.add_patch(plt.Circle(c[:2], r, color="tab:red", alpha=0.4))
+            ax.add_patch(mpl.patches.Circle(c[:2], r, color="tab:red", alpha=0.4))
         else:
             ax.scatter(*c, s=80, color="tab:red")
-    pts = robot.skeleton(q[idx])
-    line = ax.plot([], [], "-o", color=LINK_COLOR, lw=4, ms=6, mfc="white")[0] if dim == 2 else None
-    if dim == 2:
-        reach = _reach(robot)
-        ax.set_xlim(-1.1 * reach, 1.1 * reach)
-        ax.set_ylim(-1.1 * reach, 1.1 * reach)
-    else:
-        line = ax.plot([], [], [], "-o", color=LINK_COLOR, lw=4, ms=6, mfc="white")[0]
-        _set_cube(ax, robot.base[:3, 3] + [0, 0, 0.25 * _reach(robot)], 0.75 * _reach(robot))
-    label = ax.set_title("")
+    tips = robot.fkine(q[idx])[:, :3, 3]
+    trace = _line(ax, tips[:1], "-", color="tab:orange", lw=1)
+    drawing = ArmDrawing(robot, ax, q[idx[0]], frames=False, lw=3)
+    seen = [robot.skeleton(q[idx]).reshape(-1, 3)] + ([path3] if path is not None else [])
+    _fit(ax, np.concatenate(seen), margin=1.1, ticks=4)  # the motion fills the frame
+    ax.tick_params(labelsize=7)
+    fig.tight_layout()
+    stamp = (ax.text2D if dim == 3 else ax.text)(0.03, 0.95, "", transform=ax.transAxes, fontsize=9, va="top")
 
     def draw(k):
-        line.set_data(pts[k, :, 0], pts[k, :, 1])
-        if dim == 3:
-            line.set_3d_properties(pts[k, :, 2])
-        if t is not None:
-            label.set_text(f"t = {t[idx[k]]:.2f} s")
-        return (line,)
+        drawing.update(q[idx[k]])
+        _move(trace, tips[: k + 1])
+        if reference is not None:
+            _move(reference, path3[idx[k : k + 1]])
+        event = marked.get(int(idx[k]))
+        stamp.set_text(f"t = {t[idx[k]]:.3f} s" + ("" if event is None else f"  {event}".rstrip()))
+        stamp.set_color("tab:red" if event is not None else "k")
+        return (*drawing.artists, trace, stamp)
 
-    step = interval or (1000 * (t[-1] - t[0]) / len(idx) if t is not None else 100)
-    anim = animation.FuncAnimation(fig, draw, frames=len(idx), interval=step, blit=False)
-    plt.close(fig)
-    return anim
+    step = interval or 1000 * (t[-1] - t[0]) / max(len(idx), 1)
+    return animation.FuncAnimation(fig, draw, frames=len(idx), interval=step, blit=False)

@@ -231,7 +231,7 @@ def parameters(spec, overrides):
         except OverflowError:  # an int beyond 1.8e308
             values[key] = math.inf
         if not math.isfinite(values[key]):
-            raise ValueError(f"parameter {key!r} must be finite; got {value:.6g}")
+            raise ValueError(f"parameter {key!r} must be finite; got {value!r:.40}")
     return values
 
 
@@ -266,8 +266,9 @@ def _transform(table, names, where):
         raise ValueError(f"{where}: unknown field(s) {sorted(unknown)}; allowed: ['R', 'p']")
     R = table.get("R", np.eye(3).tolist())
     p = table.get("p", [0, 0, 0])
-    if np.shape(R) != (3, 3) or np.shape(p) != (3,):
-        raise ValueError(f"{where}: R must be 3×3 and p of length 3; got shapes {np.shape(R)}, {np.shape(p)}")
+    shape = lambda x: np.shape(np.array(x, dtype=object))  # noqa: E731 — a ragged list has one too
+    if shape(R) != (3, 3) or shape(p) != (3,):
+        raise ValueError(f"{where}: R must be 3×3 and p of length 3; got shapes {shape(R)}, {shape(p)}")
     A = np.eye(4)
     A[:3, :3] = [[_number(x, names, f"{where}.R") for x in row] for row in R]
     A[:3, 3] = [_number(x, names, f"{where}.p") for x in p]

@@ -40,7 +40,7 @@ def joint_torques(J: ArrayLike, gamma: ArrayLike) -> np.ndarray:
     """
     J = _jacobian(J)
     gamma = vectors(gamma, J.shape[-2], "γ", f"γ must have {J.shape[-2]} components to match J of shape {J.shape}; "
-                                            f"got {np.shape(gamma)}")
+                                            "got shape {shape}")
     broadcast(("J", J[..., 0]), ("γ", gamma))
     return (np.swapaxes(J, -1, -2) @ gamma[..., None])[..., 0]
 

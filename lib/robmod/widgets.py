@@ -1,33 +1,57 @@
-"""Lecture tools (ipywidgets): joint sliders on any arm, and a live frame with all its representations.
+"""Lecture tools: live views of an arm, its Jacobian and ellipses, a rotated frame, and the gains of a CLIK run.
 
-Each tool returns an ipywidgets box; display it as the last expression of a cell. The figure is redrawn
-into an ``Output`` widget and the numbers into an ``HTML`` widget, so the tool works in JupyterLab, in
-a static rendering (the stored widget state) and in tests (``tool.children``, ``html.value``)::
+Each tool returns an ipywidgets box (controls and numbers above a figure); display it as the last expression of a
+cell. The figure is an ipympl canvas (``_LiveFigure``): matplotlib draws it in the kernel and the browser
+shows it, so the sliders move it while they are dragged, and a 3-D view turns (left button) and zooms (right
+button) with the mouse. Only what moves is redrawn (blitting over a kept background); a rescaled or turned view
+is redrawn whole. Nothing comes from a CDN: ipympl's front end is installed with the package. Everything
+works in JupyterLab 4 and Notebook 7; in tests the boxes are plain objects (``tool.children``, ``html.value``)::
 
     from robmod import robots, widgets
     widgets.arm_sliders(robots.load("anthropomorphic"))
 
-The figure is put into the ``Output`` widget by setting its ``outputs`` from the kernel (``_show_in``), never by
-capturing (``with out:``). A capture while a cell runs makes nbclient (``jupyter nbconvert --execute``, papermill,
-``benchmarks/run.py``) answer as the widget's front end on the kernel's shell socket, and that write can hide the
-cell's ``execute_reply`` from nbclient until the cell's timeout, or forever without one (nbclient 0.11 with
-jupyter_client 8.10, unfixed upstream: jupyter/nbclient#312, jupyter/jupyter_client#1059).
-``interactive_output`` is ``ipywidgets.interactive_output`` built the same way.
+A live view shows nothing in a static rendering (GitHub, nbviewer): put a static figure before it, and mark its
+cell ``# NBVAL_IGNORE_OUTPUT``.
+
+``interactive_output`` shows what a function draws (a new inline figure per call) in an ``Output`` widget, for a
+notebook's own plots. It sets the widget's ``outputs`` from the kernel (``_show_in``), never captures (``with out:``).
+Output captured while a cell runs makes nbclient (``jupyter nbconvert --execute``, papermill, ``benchmarks/run.py``),
+which mimics the widget's front end, write to the kernel's shell socket from its IOPub task; that write can swallow
+the socket's wake-up for the cell's ``execute_reply``, and nbclient then waits until the cell's timeout (and goes on
+as if nothing happened), or forever without one. Upstream, unfixed in nbclient 0.11 with jupyter_client 8.10:
+jupyter/nbclient#312, jupyter/jupyter_client#1059. ``tests/test_headless.py`` fails on any cell that captures.
 """
 
 import html
+import math
 import sys
 import traceback
 import warnings
 
 import ipywidgets as w
+import matplotlib
 import matplotlib.pyplot as plt
 import numpy as np
+from matplotlib.figure import Figure
 
 from . import differential as dk
 from . import orientation as ori
 from . import plot
-from .errors import RepresentationSingularityWarning
+from .errors import RepresentationSingularityWarning, SingularityError
+
+
+def _canvas_classes():
+    """ipympl's Canvas and FigureManager. Importing ipympl switches pyplot to its own backend (it calls
+    ``matplotlib.use``); the backend in use is put back at once, so the course's static figures stay inline."""
+    backend = matplotlib.get_backend()
+    from ipympl.backend_nbagg import Canvas, FigureManager
+
+    if matplotlib.get_backend() != backend:
+        plt.switch_backend(backend)
+    return Canvas, FigureManager
+
+
+_Canvas, _FigureManager = _canvas_classes()  # at import, before a cell has figures that the switch would close
 
 
 def _matrix_html(M, title):
@@ -39,24 +63,278 @@ def _matrix_html(M, title):
 
 
 def _slider(description, value, lo, hi, step):
+    """A slider that reports every step while it is dragged."""
     return w.FloatSlider(value=float(value), min=float(lo), max=float(hi), step=step, description=description,
-                         continuous_update=False, readout_format=".3f", layout=w.Layout(width="320px"))
-
-
-def joint_ranges(arm):
-    """Slider range of every joint: its qlim, else [−π, π] (revolute) or [0, 1] m (prismatic)."""
-    lim = arm.qlim
-    for i, link in enumerate(arm.links):
-        if np.isnan(lim[i, 0]):
-            lim[i] = (-np.pi, np.pi) if link.revolute else (0.0, 1.0)
-    return lim
+                         continuous_update=True, readout_format=".3f", layout=w.Layout(width="320px"))
 
 
 def _joint_sliders(arm, q0):
-    """One slider per joint, within its range, starting at q0 (clipped; zeros by default)."""
-    lim = joint_ranges(arm)
+    """One slider per joint, within :meth:`SerialArm.joint_ranges`, starting at q0 (clipped; zeros by default)."""
+    lim = arm.joint_ranges()
     q0 = np.clip(np.zeros(arm.n) if q0 is None else arm.check_q(q0), lim[:, 0], lim[:, 1])
-    return [_slider(name, q0[i], *lim[i], 0.01) for i, name in enumerate(arm.joint_names)], w.Output(), w.HTML()
+    return [_slider(name, q0[i], *lim[i], 0.01) for i, name in enumerate(arm.joint_names)], w.HTML()
+
+
+class _LiveFigure:
+    """A matplotlib figure on an ipympl canvas (``.canvas``, a widget) that redraws only its moving artists.
+
+    Draw the figure with :mod:`robmod.plot` into ``.figure``, hand the artists that change to :meth:`animate`,
+    then call :meth:`refresh` after moving them (``set_data``): it restores the background kept from the last
+    full draw, draws the moving artists over it and sends the changed pixels. ``refresh(full=True)`` (after a
+    rescale) redraws everything; so does the canvas itself when the mouse turns a 3-D view.
+    """
+
+    def __init__(self, figsize=plot.FIGSIZE):
+        self.figure = Figure(figsize=figsize)  # not pyplot's: never shown inline
+        self.canvas = _Canvas(self.figure)
+        _FigureManager(self.canvas, 0)  # its toolbar and message handling; not registered with pyplot
+        self.canvas.header_visible = False
+        self.canvas.footer_visible = False
+        self.canvas.resizable = False
+        self.canvas.toolbar_position = "right"
+        self.moving, self.background = [], None
+        self.canvas.mpl_connect("draw_event", self._kept)
+
+    def animate(self, artists):
+        """Mark ``artists`` as the moving ones: left out of the background, drawn at every refresh."""
+        for artist in self.moving:
+            artist.set_animated(False)
+        self.moving = list(artists)
+        for artist in self.moving:
+            artist.set_animated(True)
+        self.background = None
+
+    def _kept(self, _event):
+        """After a full draw: keep the background, and draw the moving artists over it."""
+        self.background = self.canvas.copy_from_bbox(self.figure.bbox)
+        self._draw_moving()
+
+    def _draw_moving(self):
+        for artist in self.moving:
+            (artist.axes or self.figure).draw_artist(artist)
+
+    def refresh(self, full=False):
+        """Show the moved artists: only them over the kept background, or everything with ``full``."""
+        if full or self.background is None:
+            self.canvas.draw_idle()
+            return
+        self.canvas.restore_region(self.background)
+        self._draw_moving()
+        self.canvas.blit(self.figure.bbox)
+
+
+def _view(arm, live):
+    """The axes of an arm's live view: 2-D for a planar arm, 3-D otherwise."""
+    return plot.axes(2 if arm.planar else 3, fig=live.figure)
+
+
+def _assemble(controls, numbers, live, update):
+    """Wire the controls to ``update``, run it once, and lay out: controls and numbers above the figure."""
+    for c in controls:
+        c.observe(update, names="value")
+    update()
+    return w.VBox([w.HBox([w.VBox(controls), numbers]), live.canvas])
+
+
+def _pose(kin, q):
+    """T_e (4 × 4) and J (6 × n) from the arm's generated kinematics."""
+    T, J = kin(q)
+    return np.vstack([T, [0.0, 0.0, 0.0, 1.0]]), J
+
+
+def arm_sliders(arm, q0=None, frames=True):
+    """One slider per joint of ``arm``: the arm moves while a slider is dragged, and T_e^b(q) is printed.
+
+    Parameters
+    ----------
+    arm : SerialArm
+    q0 : array_like, shape (n,), optional
+        The first configuration (clipped to the slider ranges); zeros by default.
+    frames : bool
+        Draw the DH frames.
+
+    Returns
+    -------
+    ipywidgets.VBox
+        ``children[0]``: the sliders and the numbers (HTML); ``children[1]``: the figure's canvas.
+    """
+    sliders, numbers = _joint_sliders(arm, q0)
+    kin, live = arm.compiled(), _LiveFigure()
+    ax = _view(arm, live)
+    drawing = plot.ArmDrawing(arm, ax, [s.value for s in sliders], frames=frames, limits=True)
+    ax.set_title(arm.title, fontsize=10)
+    live.animate(drawing.artists)
+
+    def update(*_):
+        q = np.array([s.value for s in sliders])
+        numbers.value = _matrix_html(_pose(kin, q)[0], "T_e(q)")
+        drawing.update(q)
+        live.refresh()
+
+    return _assemble(sliders, numbers, live, update)
+
+
+def jacobian_explorer(arm, q0=None, task=None, scale=0.3, force=False):
+    """Joint sliders showing the arm with its velocity ellipse (and the force ellipse with ``force=True``), and
+    J(q), σ(J), w(q) and any singularity, live while a slider is dragged.
+
+    Parameters
+    ----------
+    arm : SerialArm
+    q0 : array_like, shape (n,), optional
+    task : str, optional
+        The rows of J printed (default the arm's task space); the ellipses use the position rows.
+    scale : float
+        Metres on the drawing per m/s (velocity) or per N/(N m) (force).
+    force : bool
+        Also the force ellipse (lengths 1/σ_i), the velocity ellipse's dual.
+
+    Returns
+    -------
+    ipywidgets.VBox
+    """
+    task = task or dk.task_of(arm)
+    rows = "planar_position" if arm.planar else "position"
+    sliders, numbers = _joint_sliders(arm, q0)
+    kin, live = arm.compiled(), _LiveFigure()
+    ax = _view(arm, live)
+    q = np.array([s.value for s in sliders])
+    drawing = plot.ArmDrawing(arm, ax, q, limits=True)
+    T, J = _pose(kin, q)
+    kinds = [("velocity", "tab:purple", False)] + ([("force", "tab:green", True)] if force else [])
+    ellipses = [(plot.EllipseDrawing(ax, T[:3, 3], *plot.ellipse_axes(arm, dk.task_jacobian(J, rows), scale, dual),
+                                     color=color, label=name), dual) for name, color, dual in kinds]
+    ax.set_title(f"{arm.title}: {'velocity and force ellipses' if force else 'velocity ellipse'} (×{scale})",
+                 fontsize=10)
+    legend = [ax.legend(fontsize=8, loc="upper right")] if force else []  # drawn over the moving ellipses
+    live.animate([*drawing.artists, *(a for e, _ in ellipses for a in e.artists), *legend])
+
+    def update(*_):
+        q = np.array([s.value for s in sliders])
+        T, J = _pose(kin, q)
+        Jt = dk.task_jacobian(J, task)
+        kinds = dk.singularities(arm, q, tol=1e-3)
+        numbers.value = (_matrix_html(Jt, f"J ({task} rows)") + _matrix_html(dk.singular_values(Jt), "σ(J)")
+                         + f"<b>w = √det(J Jᵀ) = {dk.manipulability(Jt):.4f}</b><br>"
+                         + (f"<b style='color:#b00'>singular: {', '.join(kinds)}</b>" if kinds else ""))
+        drawing.update(q)
+        for ellipse, dual in ellipses:
+            ellipse.update(T[:3, 3], *plot.ellipse_axes(arm, dk.task_jacobian(J, rows), scale, dual))
+        live.refresh()
+
+    return _assemble(sliders, numbers, live, update)
+
+
+_REPRESENTATIONS = {"ZYZ Euler": ori.euler_zyz_to_rot, "RPY": ori.rpy_to_rot}
+
+
+def rotation_explorer(angles=(0.5, 0.6, -0.3), representation="ZYZ Euler"):
+    """Three angle sliders (ZYZ or RPY) turning a frame live, with R, ZYZ, RPY, angle/axis and the quaternion.
+
+    Parameters
+    ----------
+    angles : (float, float, float)
+        The first [φ, ϑ, ψ] [rad].
+    representation : {"ZYZ Euler", "RPY"}
+        What the sliders mean.
+
+    Returns
+    -------
+    ipywidgets.VBox
+    """
+    pick = w.Dropdown(options=list(_REPRESENTATIONS), value=representation, description="angles")
+    sliders = [_slider(name, a, -np.pi, np.pi, 0.01) for name, a in zip(("φ", "ϑ", "ψ"), angles, strict=True)]
+    numbers, live = w.HTML(), _LiveFigure()
+    ax = plot.axes(3, fig=live.figure)
+    drawing = plot.RotationDrawing(ax, _REPRESENTATIONS[representation](angles), label="")
+    live.animate(drawing.artists)
+
+    def update(*_):
+        R = _REPRESENTATIONS[pick.value]([s.value for s in sliders])
+        with warnings.catch_warnings():
+            warnings.simplefilter("ignore", RepresentationSingularityWarning)
+            zyz, rpy = ori.rot_to_euler_zyz(R), ori.rot_to_rpy(R)
+            theta, r = ori.rot_to_angle_axis(R)
+        numbers.value = "".join([
+            _matrix_html(R, "R"), _matrix_html(zyz, "ZYZ [φ, ϑ, ψ]"), _matrix_html(rpy, "RPY [φ, ϑ, ψ]"),
+            _matrix_html(np.r_[theta, r], "angle/axis [ϑ, r]"), _matrix_html(ori.rot_to_quat(R), "quaternion [η, ε]"),
+        ])
+        drawing.update(R)
+        live.refresh()
+
+    return _assemble([pick, *sliders], numbers, live, update)
+
+
+def _gain_control(name, spec):
+    """A control for one gain: an ipywidgets control as it is, or (value, min, max) as a slider that reports
+    while dragged (logarithmic when it spans two decades or more)."""
+    if isinstance(spec, w.ValueWidget):
+        return spec
+    value, lo, hi = (float(v) for v in spec)
+    common = dict(description=name, continuous_update=True, readout_format=".4g", layout=w.Layout(width="320px"))
+    if lo > 0 and hi / lo >= 100:
+        return w.FloatLogSlider(value=value, base=10, min=math.log10(lo), max=math.log10(hi), step=0.02, **common)
+    return w.FloatSlider(value=value, min=lo, max=hi, step=(hi - lo) / 200, **common)
+
+
+def _title(values, res):
+    """The live report's title: the gains, and the largest position error of the run."""
+    gains = ", ".join(f"{k} = {v:.4g}" if isinstance(v, float) else f"{k}: {v}" for k, v in values.items())
+    return f"{gains}: max ‖e_P‖ = {res.position_error.max():.3e} m"
+
+
+def clik_gains(arm, run, gains, **report):
+    """Sliders for the gains of a CLIK run: every move calls ``run(**gains)`` again and redraws its report
+    (:class:`robmod.plot.ClikReport`: the arm along the path, q, q̇, ‖e_P‖, |e_O| or w) while a slider is dragged.
+
+    Parameters
+    ----------
+    arm : SerialArm
+        The arm of the runs (for the stick diagram and the joint limits).
+    run : callable
+        ``run(**values)`` → :class:`robmod.clik.Result`, e.g. a ``clik.simulate`` call with the gains filled in.
+        A ``SingularityError`` or ``ValueError`` it raises is shown above the figure, and the last run stays.
+    gains : dict
+        Name → (value, min, max) for a slider, or any ipywidgets control (e.g. a Dropdown of objectives).
+    **report
+        Passed to :class:`robmod.plot.ClikReport` (``w_unit``, ``obstacle``, ``log_errors``).
+
+    Returns
+    -------
+    ipywidgets.VBox
+        ``children[0]``: the controls and the message (HTML); ``children[1]``: the figure's canvas.
+
+    Examples
+    --------
+    >>> def run(K_P=500.0):                                    # doctest: +SKIP
+    ...     return clik.simulate(arm, ref, q0, "inverse", "planar_position", K_P)
+    >>> widgets.clik_gains(arm, run, {"K_P": (500.0, 10.0, 5000.0)})   # doctest: +SKIP
+    """
+    controls = {name: _gain_control(name, spec) for name, spec in gains.items()}
+    message, live = w.HTML(), _LiveFigure(figsize=(11.5, 5.4))
+    shown = {}
+
+    def build(res, values):
+        live.figure.clear()
+        shown["report"] = plot.ClikReport(res, arm, title=_title(values, res), fig=live.figure, points=600, **report)
+        shown["kind"] = (res.task, res.w is None, res.q.shape)
+        live.animate(shown["report"].artists)
+        live.refresh(full=True)
+
+    def update(*_):
+        values = {name: c.value for name, c in controls.items()}
+        try:
+            res = run(**values)
+        except (SingularityError, ValueError) as err:
+            message.value = f"<span style='color:#b00'>{html.escape(str(err))}</span>"
+            return
+        message.value = ""
+        if shown.get("kind") != (res.task, res.w is None, res.q.shape):
+            build(res, values)  # another task or objective: other panels
+        else:
+            live.refresh(full=shown["report"].update(res, title=_title(values, res)))
+
+    return _assemble(list(controls.values()), message, live, update)
 
 
 def _show_in(out, draw, *args, **kwargs):
@@ -103,84 +381,4 @@ def interactive_output(f, controls):
     return out
 
 
-def _assemble(controls, numbers, out, update):
-    """Wire the controls to ``update``, draw once, and lay out: controls and numbers above the figure."""
-    for c in controls:
-        c.observe(update, names="value")
-    update()
-    return w.VBox([w.HBox([w.VBox(controls), numbers]), out])
-
-
-def arm_sliders(arm, q0=None, frames=True):
-    """One slider per joint of ``arm``; the arm is redrawn and T_e^b(q) printed at every move."""
-    sliders, out, numbers = _joint_sliders(arm, q0)
-
-    def update(*_):
-        q = np.array([s.value for s in sliders])
-        numbers.value = _matrix_html(arm.fkine(q), "T_e(q)")
-        _show_in(out, draw, q)
-
-    def draw(q):
-        ax = plot.arm(arm, q, frames=frames)
-        ax.set_title(arm.title)
-        plt.show()
-
-    return _assemble(sliders, numbers, out, update)
-
-
-def jacobian_explorer(arm, q0=None, task=None, scale=0.3, force=False):
-    """Joint sliders showing the arm with its velocity ellipse (and the force ellipse with ``force=True``),
-    and J(q), w(q), σ(J) and any singularity, live."""
-    task = task or dk.task_of(arm)
-    sliders, out, numbers = _joint_sliders(arm, q0)
-
-    def update(*_):
-        q = np.array([s.value for s in sliders])
-        J = dk.task_jacobian(arm.jacobian(q), task)
-        kinds = dk.singularities(arm, q, tol=1e-3)
-        numbers.value = (_matrix_html(J, f"J ({task} rows)") + _matrix_html(dk.singular_values(J), "σ(J)")
-                         + f"<b>w = √det(J Jᵀ) = {dk.manipulability(J):.4f}</b><br>"
-                         + (f"<b style='color:#b00'>singular: {', '.join(kinds)}</b>" if kinds else ""))
-        _show_in(out, draw, q)
-
-    def draw(q):
-        ax = plot.arm(arm, q)
-        plot.velocity_ellipse(arm, q, ax=ax, scale=scale, label="velocity")
-        if force:
-            plot.velocity_ellipse(arm, q, ax=ax, scale=scale, force=True, color="tab:green", label="force")
-            ax.legend(fontsize=8)
-        ax.set_title(f"{arm.title}: {'velocity and force ellipses' if force else 'velocity ellipse'} (×{scale})")
-        plt.show()
-
-    return _assemble(sliders, numbers, out, update)
-
-
-_REPRESENTATIONS = {"ZYZ Euler": ori.euler_zyz_to_rot, "RPY": ori.rpy_to_rot}
-
-
-def rotation_explorer(angles=(0.5, 0.6, -0.3), representation="ZYZ Euler"):
-    """Three angle sliders (ZYZ or RPY) driving a rotated frame, with R, ZYZ, RPY, angle/axis and quaternion."""
-    pick = w.Dropdown(options=list(_REPRESENTATIONS), value=representation, description="angles")
-    sliders = [_slider(name, a, -np.pi, np.pi, 0.01) for name, a in zip(("φ", "ϑ", "ψ"), angles, strict=True)]
-    out, numbers = w.Output(), w.HTML()
-
-    def update(*_):
-        R = _REPRESENTATIONS[pick.value]([s.value for s in sliders])
-        with warnings.catch_warnings():
-            warnings.simplefilter("ignore", RepresentationSingularityWarning)
-            zyz, rpy = ori.rot_to_euler_zyz(R), ori.rot_to_rpy(R)
-            theta, r = ori.rot_to_angle_axis(R)
-        numbers.value = "".join([
-            _matrix_html(R, "R"), _matrix_html(zyz, "ZYZ [φ, ϑ, ψ]"), _matrix_html(rpy, "RPY [φ, ϑ, ψ]"),
-            _matrix_html(np.r_[theta, r], "angle/axis [ϑ, r]"), _matrix_html(ori.rot_to_quat(R), "quaternion [η, ε]"),
-        ])
-        _show_in(out, draw, R)
-
-    def draw(R):
-        plot.rotation(R)
-        plt.show()
-
-    return _assemble([pick, *sliders], numbers, out, update)
-
-
-__all__ = ["arm_sliders", "interactive_output", "jacobian_explorer", "joint_ranges", "rotation_explorer"]
+__all__ = ["arm_sliders", "clik_gains", "interactive_output", "jacobian_explorer", "rotation_explorer"]

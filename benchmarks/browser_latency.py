@@ -1,0 +1,188 @@
+"""Slider-to-frame latency of the lecture views, measured in a real browser. Prints a table; asserts nothing.
+
+JupyterLab on loopback and headless Chromium (Debian's ``chromium``) through Playwright open a small generated
+notebook with three live views: the three-link arm's joint sliders, the anthropomorphic arm in 3-D, and the CLIK
+gain sliders of chapter 05 (each move re-runs the 4000-step simulation). For each view a slider's arrow key is
+pressed ``--steps`` times (default 50); the time from each key press to the next frame drawn on the view's canvas
+(``drawImage`` on its ``<canvas>``, or a new ``src`` of its ``<img>``) is taken in the page's own clock, one step
+at a time. Then the mouse drags the slider for two seconds and the frames drawn meanwhile give the frame rate
+while dragging. Median and 90th percentile per view.
+
+Run: python benchmarks/browser_latency.py [--steps 50]   (Playwright from requirements-browser.txt)
+"""
+
+import argparse
+import json
+import shutil
+import socket
+import statistics
+import subprocess
+import sys
+import tempfile
+import time
+from pathlib import Path
+
+FLAGS = ["--no-sandbox", "--disable-gpu", "--disable-quic", "--no-first-run", "--disable-background-networking",
+         "--disable-component-update", "--disable-sync"]
+SETUP = """\
+import numpy as np
+from robmod import clik, objectives as ob, robots, trajectory as traj, widgets
+PI = np.pi
+three, anthro = robots.load("three_link_planar"), robots.load("anthropomorphic")
+ref = traj.Reference(x=lambda t: np.stack([0.25 * (1 - np.cos(PI * t)), 0.25 * (2 + np.sin(PI * t)),
+                                           np.sin(PI * t / 24)], -1),
+                     xdot=lambda t: np.stack([0.25 * PI * np.sin(PI * t), 0.25 * PI * np.cos(PI * t),
+                                              PI / 24 * np.cos(PI * t / 24)], -1))
+q_i = np.array([PI, -PI / 2, -PI / 2])
+
+
+def run(K_P=500.0, K_O=100.0):
+    return clik.simulate(three, ref, q_i, "inverse", "planar_pose", np.diag([K_P, K_P, K_O]))
+"""
+VIEWS = {  # name → the cell that shows it
+    "three-link arm sliders (2-D)": "widgets.arm_sliders(three)",
+    "anthropomorphic arm (3-D)": "widgets.arm_sliders(anthro)",
+    "CLIK gain sliders (chapter 05)": "widgets.clik_gains(three, run, {'K_P': (500.0, 10.0, 5000.0), "
+                                      "'K_O': (100.0, 10.0, 5000.0)})",
+}
+# Every frame a view draws, in the page's clock: drawImage on a canvas, a new src on an img.
+INSTRUMENT = """
+window.__frames = [];
+window.__key = 0;
+document.addEventListener('keydown', () => { window.__key = performance.now(); }, true);
+const drawImage = CanvasRenderingContext2D.prototype.drawImage;
+CanvasRenderingContext2D.prototype.drawImage = function (...args) {
+  window.__frames.push([this.canvas, performance.now()]);
+  return drawImage.apply(this, args);
+};
+new MutationObserver((records) => {
+  for (const r of records) if (r.target.tagName === 'IMG') window.__frames.push([r.target, performance.now()]);
+}).observe(document, {attributes: true, attributeFilter: ['src'], subtree: true});
+"""
+NEXT_FRAME = """([cell, since]) => {
+  const f = window.__frames.find(([el, t]) => t > since && cell.contains(el));
+  return f ? f[1] : null;
+}"""
+
+
+def notebook(path):
+    cells = [SETUP, *VIEWS.values()]
+    nb = {"cells": [{"cell_type": "code", "execution_count": None, "id": f"c{k}", "metadata": {}, "outputs": [],
+                     "source": src} for k, src in enumerate(cells)],
+          "metadata": {"kernelspec": {"display_name": "Python 3", "language": "python", "name": "python3"}},
+          "nbformat": 4, "nbformat_minor": 5}
+    path.write_text(json.dumps(nb))
+
+
+def free_port():
+    with socket.socket() as s:
+        s.bind(("127.0.0.1", 0))
+        return s.getsockname()[1]
+
+
+def start_lab(root):
+    settings = root / "settings" / "@jupyterlab" / "notebook-extension"
+    settings.mkdir(parents=True)
+    (settings / "tracker.jupyterlab-settings").write_text('{"windowingMode": "none"}')
+    port, token = free_port(), "robmod-latency"
+    server = subprocess.Popen([sys.executable, "-m", "jupyter", "lab", "--no-browser", "--allow-root", "--ip=127.0.0.1",
+                               f"--port={port}", f"--ServerApp.token={token}", f"--ServerApp.root_dir={root}",
+                               f"--LabApp.user_settings_dir={root / 'settings'}",
+                               f"--LabApp.workspaces_dir={root / 'workspaces'}"],
+                              stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
+    for _ in range(120):
+        try:
+            socket.create_connection(("127.0.0.1", port), 1).close()
+            break
+        except OSError:
+            time.sleep(0.5)
+    return server, f"http://127.0.0.1:{port}/lab/tree/latency.ipynb?token={token}"
+
+
+def step_latencies(page, cell, steps):
+    """ms from each arrow-key press on the view's first slider to its next frame (None: no frame within 10 s)."""
+    page.evaluate("() => new Promise((r) => setTimeout(r, 500))")
+    cell.locator(".noUi-handle").first.focus()
+    out = []
+    for _ in range(steps):
+        since = page.evaluate("() => performance.now()")
+        page.keyboard.press("ArrowRight")
+        try:
+            handle = page.wait_for_function(NEXT_FRAME, arg=[cell.element_handle(), since], timeout=10_000,
+                                            polling="raf")
+            out.append(handle.json_value() - page.evaluate("() => window.__key"))
+        except Exception:  # noqa: BLE001 — a missed frame is reported, not raised
+            out.append(None)
+        page.wait_for_timeout(60)
+    return out
+
+
+def drag_rate(page, cell, seconds=2.0):
+    """Frames per second drawn while the mouse drags the view's first slider back and forth for ``seconds``."""
+    box = cell.locator(".noUi-target").first.bounding_box()
+    handle = cell.locator(".noUi-handle").first.bounding_box()
+    y, x0 = box["y"] + box["height"] / 2, handle["x"] + handle["width"] / 2
+    page.mouse.move(x0, y)
+    page.mouse.down()
+    start = page.evaluate("() => performance.now()")
+    k = 0
+    while page.evaluate("() => performance.now()") - start < 1000 * seconds:
+        k += 1
+        phase = (k % 80) / 40  # a triangle wave about the handle: right, back, left, back
+        page.mouse.move(x0 + 0.25 * box["width"] * (min(phase, 2 - phase) - 0.5), y)
+        page.wait_for_timeout(8)
+    page.mouse.up()
+    end = page.evaluate("() => performance.now()")
+    frames = page.evaluate("([cell, a, b]) => window.__frames.filter(([el, t]) => t > a && t < b"
+                           " && cell.contains(el)).length", [cell.element_handle(), start, end])
+    return 1000 * frames / (end - start)
+
+
+def percentile(values, p):
+    values = sorted(values)
+    return values[min(len(values) - 1, int(round(p / 100 * (len(values) - 1))))]
+
+
+def main():
+    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    parser.add_argument("--steps", type=int, default=50)
+    args = parser.parse_args()
+    from playwright.sync_api import sync_playwright
+
+    chromium = shutil.which("chromium")
+    if chromium is None:
+        sys.exit("Chromium is not installed (apt-get install chromium)")
+    with tempfile.TemporaryDirectory() as tmp, sync_playwright() as p:
+        root = Path(tmp)
+        notebook(root / "latency.ipynb")
+        server, url = start_lab(root)
+        try:
+            browser = p.chromium.launch(executable_path=chromium, args=FLAGS)  # a fresh profile of its own
+            page = browser.new_page(viewport={"width": 1400, "height": 1000})
+            page.add_init_script(INSTRUMENT)
+            page.goto(url)
+            page.wait_for_selector(".jp-Notebook", timeout=120_000)
+            page.get_by_text("Kernel status: Idle").first.wait_for(state="attached", timeout=120_000)
+            time.sleep(2)
+            page.get_by_role("menuitem", name="Run").click()
+            page.get_by_text("Run All Cells", exact=True).click()
+            cells = page.locator(".jp-CodeCell")
+            print(f"{'view':34s} {'median':>8s} {'p90':>8s} {'missed':>7s} {'drag':>10s}")
+            for k, name in enumerate(VIEWS, start=1):
+                cell = cells.nth(k)
+                cell.locator(".noUi-handle").first.wait_for(timeout=300_000)
+                cell.locator("canvas, .widget-output img").first.wait_for(timeout=120_000)
+                cell.scroll_into_view_if_needed()
+                ms = step_latencies(page, cell, args.steps)
+                seen = [m for m in ms if m is not None]
+                rate = drag_rate(page, cell)
+                print(f"{name:34s} {statistics.median(seen):6.0f} ms {percentile(seen, 90):5.0f} ms "
+                      f"{len(ms) - len(seen):7d} {rate:6.1f} fps", flush=True)
+            browser.close()
+        finally:
+            server.terminate()
+            server.wait(20)
+
+
+if __name__ == "__main__":
+    main()
