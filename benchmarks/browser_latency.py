@@ -3,10 +3,11 @@
 JupyterLab on loopback and headless Chromium (Debian's ``chromium``) through Playwright open a small generated
 notebook with three live views: the three-link arm's joint sliders, the anthropomorphic arm in 3-D, and the CLIK
 gain sliders of chapter 05 (each move re-runs the 4000-step simulation). For each view a slider's arrow key is
-pressed ``--steps`` times (default 50); the time from each key press to the next frame drawn on the view's canvas
-(``drawImage`` on its ``<canvas>``, or a new ``src`` of its ``<img>``) is taken in the page's own clock, one step
-at a time. Then the mouse drags the slider for two seconds and the frames drawn meanwhile give the frame rate
-while dragging. Median and 90th percentile per view.
+pressed ``--steps`` times (default 50; the left arrow, down from the first value, so that a CLIK gain stays where
+the Euler step is stable); the time from each key press to the next frame drawn on the view's canvas (``drawImage``
+on its ``<canvas>``, or a new ``<img>`` or ``src`` in it) is taken in the page's own clock, one step at a time. Then
+the mouse drags the slider for two seconds and the frames drawn meanwhile give the frame rate while dragging (with
+the number of mouse moves sent). Median and 90th percentile per view.
 
 Run: python benchmarks/browser_latency.py [--steps 50]   (Playwright from requirements-browser.txt)
 """
@@ -56,8 +57,15 @@ CanvasRenderingContext2D.prototype.drawImage = function (...args) {
   return drawImage.apply(this, args);
 };
 new MutationObserver((records) => {
-  for (const r of records) if (r.target.tagName === 'IMG') window.__frames.push([r.target, performance.now()]);
-}).observe(document, {attributes: true, attributeFilter: ['src'], subtree: true});
+  const now = performance.now();
+  for (const r of records) {
+    if (r.type === 'attributes' && r.target.tagName === 'IMG') window.__frames.push([r.target, now]);
+    for (const n of r.addedNodes || []) {
+      if (n.tagName === 'IMG') window.__frames.push([n, now]);
+      else if (n.querySelectorAll) for (const img of n.querySelectorAll('img')) window.__frames.push([img, now]);
+    }
+  }
+}).observe(document, {attributes: true, attributeFilter: ['src'], childList: true, subtree: true});
 """
 NEXT_FRAME = """([cell, since]) => {
   const f = window.__frames.find(([el, t]) => t > since && cell.contains(el));
@@ -106,7 +114,7 @@ def step_latencies(page, cell, steps):
     out = []
     for _ in range(steps):
         since = page.evaluate("() => performance.now()")
-        page.keyboard.press("ArrowRight")
+        page.keyboard.press("ArrowLeft")
         try:
             handle = page.wait_for_function(NEXT_FRAME, arg=[cell.element_handle(), since], timeout=10_000,
                                             polling="raf")
@@ -118,24 +126,23 @@ def step_latencies(page, cell, steps):
 
 
 def drag_rate(page, cell, seconds=2.0):
-    """Frames per second drawn while the mouse drags the view's first slider back and forth for ``seconds``."""
+    """Frames per second drawn while the mouse drags the view's first slider back and forth for ``seconds``, and
+    mouse moves per second sent."""
     box = cell.locator(".noUi-target").first.bounding_box()
     handle = cell.locator(".noUi-handle").first.bounding_box()
     y, x0 = box["y"] + box["height"] / 2, handle["x"] + handle["width"] / 2
     page.mouse.move(x0, y)
     page.mouse.down()
-    start = page.evaluate("() => performance.now()")
-    k = 0
-    while page.evaluate("() => performance.now()") - start < 1000 * seconds:
+    start, until, k = page.evaluate("() => performance.now()"), time.monotonic() + seconds, 0
+    while time.monotonic() < until:
         k += 1
         phase = (k % 80) / 40  # a triangle wave about the handle: right, back, left, back
         page.mouse.move(x0 + 0.25 * box["width"] * (min(phase, 2 - phase) - 0.5), y)
-        page.wait_for_timeout(8)
     page.mouse.up()
     end = page.evaluate("() => performance.now()")
     frames = page.evaluate("([cell, a, b]) => window.__frames.filter(([el, t]) => t > a && t < b"
                            " && cell.contains(el)).length", [cell.element_handle(), start, end])
-    return 1000 * frames / (end - start)
+    return 1000 * frames / (end - start), 1000 * k / (end - start)
 
 
 def percentile(values, p):
@@ -167,7 +174,7 @@ def main():
             page.get_by_role("menuitem", name="Run").click()
             page.get_by_text("Run All Cells", exact=True).click()
             cells = page.locator(".jp-CodeCell")
-            print(f"{'view':34s} {'median':>8s} {'p90':>8s} {'missed':>7s} {'drag':>10s}")
+            print(f"{'view':34s} {'median':>8s} {'p90':>8s} {'missed':>7s} {'drag':>10s} {'moves':>8s}")
             for k, name in enumerate(VIEWS, start=1):
                 cell = cells.nth(k)
                 cell.locator(".noUi-handle").first.wait_for(timeout=300_000)
@@ -175,9 +182,9 @@ def main():
                 cell.scroll_into_view_if_needed()
                 ms = step_latencies(page, cell, args.steps)
                 seen = [m for m in ms if m is not None]
-                rate = drag_rate(page, cell)
+                rate, moves = drag_rate(page, cell)
                 print(f"{name:34s} {statistics.median(seen):6.0f} ms {percentile(seen, 90):5.0f} ms "
-                      f"{len(ms) - len(seen):7d} {rate:6.1f} fps", flush=True)
+                      f"{len(ms) - len(seen):7d} {rate:6.1f} fps {moves:6.0f}/s", flush=True)
             browser.close()
         finally:
             server.terminate()

@@ -273,8 +273,10 @@ def test_integrate_refuses_bad_arguments_by_name(kwargs, error, message):
 @pytest.mark.parametrize("call, error, message", [
     (lambda m: m.B("q"), TypeError, "q must be"),
     (lambda m: m.C([0.1, 0.2], [np.nan, 0.0]), ValueError, "qd must be finite"),
-    (lambda m: m.inverse(np.zeros((3, 2)), np.zeros((4, 2)), np.zeros(2)), ValueError, r"batch.*q \(3, 2\), qd \(4, 2\)"),
-    (lambda m: m.inverse([0.1, 0.2], [1e200, 0.0], [0.0, 0.0]), ValueError, r"not finite .*too large.*max \|qd\| = 1e\+200"),
+    (lambda m: m.inverse(np.zeros((3, 2)), np.zeros((4, 2)), np.zeros(2)), ValueError,
+     r"batch.*q \(3, 2\), qd \(4, 2\)"),
+    (lambda m: m.inverse([0.1, 0.2], [1e200, 0.0], [0.0, 0.0]), ValueError,
+     r"not finite .*too large.*max \|qd\| = 1e\+200"),
     (lambda m: m.forward([0.1, 0.2], [0.0, 0.0], [1j, 0.0]), ValueError, "tau must be real"),
     (lambda m: m.contact([0.1, 0.2], [1.0, 2.0]), ValueError, r"he must have shape \(\.\.\., 6\)"),
     (lambda m: m.kinetic_energy([0.1, 0.2, 0.3], [0.0, 0.0]), ValueError, "q must have 2 joint values"),
@@ -302,8 +304,8 @@ def test_one_parser_of_the_dynamics_table():
         numeric, symbols = dynamics.physical(arm), dynamics.physical_symbols(arm)
         values = symbolic.parameter_values(arm)
         for field in dataclasses.fields(dynamics.Physical):
-            exact = np.vectorize(lambda e: float(sp.sympify(e).subs(values).evalf()))(getattr(symbols, field.name))
-            assert np.allclose(exact, getattr(numeric, field.name)), (name, field.name)
+            exact = [float(sp.sympify(e).subs(values)) for e in np.ravel(getattr(symbols, field.name))]
+            assert np.allclose(exact, np.ravel(getattr(numeric, field.name))), (name, field.name)
 
 
 def test_the_derivation_and_the_parameters_are_public():

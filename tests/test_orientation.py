@@ -333,9 +333,7 @@ def test_assume_valid_is_the_same_conversion_without_checks():
     with warnings.catch_warnings():
         warnings.simplefilter("error")
         ori.rot_to_euler_zyz(np.eye(3), assume_valid=True)
-    assert np.array_equal(ori.zyz_unchecked(R)[0], ori.rot_to_euler_zyz(R))  # the old names, until clik.py switches
-    assert np.array_equal(ori.quat_unchecked(R), ori.rot_to_quat(R))
-    assert ori.SINGULAR_TOL == ori.REPRESENTATION_TOL
+    assert not any(hasattr(ori, old) for old in ("zyz_unchecked", "quat_unchecked", "SINGULAR_TOL"))  # one name each
 
 
 @pytest.mark.parametrize("call, error, message", [

@@ -36,8 +36,8 @@ from hypothesis import HealthCheck, Phase, given, settings
 from hypothesis import strategies as st
 
 import robmod
-from robmod import (arm, clik, differential, dynamics, exercises, ik, objectives, orientation, plot, robots,
-                    statics, symbolic, trajectory, transforms)
+from robmod import (arm, clik, differential, dynamics, exercises, ik, objectives, orientation, plot,
+                    robots, symbolic, trajectory, transforms)
 from robmod.errors import DivergenceError, SingularityError
 
 CLASSES = ("wrong type", "wrong shape", "nan", "inf", "complex", "empty", "0-d", "bool", "huge", "wrong joint count")
@@ -118,7 +118,7 @@ NOTEBOOK = Lazy(_notebook)
 class Case:
     """A valid call of one public callable: ``target`` (a callable, or a factory of one), its arguments by name."""
 
-    target: object
+    target: object  # None: the function the case's key names, looked up at each call (a rename fails one case only)
     args: dict
     aliases: dict = dataclasses.field(default_factory=dict)  # argument → other names a message may use for it
     kinds: dict = dataclasses.field(default_factory=dict)  # argument → kind, where the value does not tell it
@@ -136,6 +136,11 @@ def C(target, aliases=None, kinds=None, joints=(), verdicts=(), fixed=(), factor
                 examples, allow_inf)
 
 
+def F(**kw):
+    """A case for the public function its key names (``"orientation.rotx": F(angle=0.3)``)."""
+    return C(None, **kw)
+
+
 def M(obj, method, **kw):
     """A case for a method of a made object."""
     return C(lambda: getattr(value_of(obj), method), factory=True, **kw)
@@ -145,12 +150,12 @@ Q2, Q3, Q6 = [0.3, 0.9], [0.2, 0.5, -0.7], [0.1, 0.4, -0.3, 0.2, 0.5, 0.1]
 
 CASES = {
     # arm (lead)
-    "arm.dh_matrix": C(arm.dh_matrix, a=1.0, d=0.0, c_theta=1.0, s_theta=0.0, c_alpha=1.0, s_alpha=0.0),
-    "arm.cross": C(arm.cross, u=np.array([1.0, 0, 0]), v=np.array([0, 1.0, 0])),
-    "arm.jacobian_column": C(arm.jacobian_column, revolute=True, z=np.array([0, 0, 1.0]), p=np.array([1.0, 0, 0]),
+    "arm.dh_matrix": F(a=1.0, d=0.0, c_theta=1.0, s_theta=0.0, c_alpha=1.0, s_alpha=0.0),
+    "arm.cross": F(u=np.array([1.0, 0, 0]), v=np.array([0, 1.0, 0])),
+    "arm.jacobian_column": F(revolute=True, z=np.array([0, 0, 1.0]), p=np.array([1.0, 0, 0]),
                              p_prev=np.zeros(3), kinds={"revolute": "flag"}),
-    "arm.Link": C(arm.Link, a=0.5, alpha=0.0, d=0.1, theta=0.0, joint="R", qlim=(-1.0, 1.0)),
-    "arm.SerialArm": C(arm.SerialArm, links=Lazy(lambda: [arm.Link(a=1.0), arm.Link(a=0.5)]), base=np.eye(4),
+    "arm.Link": F(a=0.5, alpha=0.0, d=0.1, theta=0.0, joint="R", qlim=(-1.0, 1.0)),
+    "arm.SerialArm": F(links=Lazy(lambda: [arm.Link(a=1.0), arm.Link(a=0.5)]), base=np.eye(4),
                        tool=np.eye(4), name="x", first_joint=1, kinds={"links": "object", "first_joint": "count"}),
     "arm.SerialArm.check_q": M(ARM3, "check_q", q=Q3, joints=("q",)),
     "arm.SerialArm.with_base": M(ARM3, "with_base", base=T4),
@@ -168,40 +173,40 @@ CASES = {
     "arm.SerialArm.reach": M(ARM3, "reach"),
     "arm.SerialArm.compiled": M(ARM2, "compiled"),
     # clik (lead)
-    "clik.angle_axis_error": C(clik.angle_axis_error, R_e=R, R_d=np.eye(3)),
-    "clik.quaternion_error": C(clik.quaternion_error, R_e=R, R_d=np.eye(3)),
-    "clik.nearest_euler_zyz": C(clik.nearest_euler_zyz, R=R, phi_ref=[0.1, 0.2, 0.3]),
-    "clik.Task": C(clik.Task, name="pose", orientation_error="quaternion"),
+    "clik.angle_axis_error": F(R_e=R, R_d=np.eye(3)),
+    "clik.quaternion_error": F(R_e=R, R_d=np.eye(3)),
+    "clik.nearest_euler_zyz": F(R=R, phi_ref=[0.1, 0.2, 0.3]),
+    "clik.Task": F(name="pose", orientation_error="quaternion"),
     "clik.Result.summary": M(RESULT, "summary"),
-    "clik.simulate": C(clik.simulate, arm=ARM2, ref=REF, q0=Q2, scheme="inverse", task="planar_position", K=50.0,
+    "clik.simulate": F(arm=ARM2, ref=REF, q0=Q2, scheme="inverse", task="planar_position", K=50.0,
                        T=0.05, dt=1e-2, joints=("q0",), examples=4),
     # differential (lead)
-    "differential.jacobian_matrix": C(differential.jacobian_matrix, J=J36, name="J"),
-    "differential.conditioning": C(differential.conditioning, ratio=0.5, what="J⁻¹", where=""),
-    "differential.task_jacobian": C(differential.task_jacobian, J=Lazy(lambda: SIX.get().jacobian(Q6)), task="pose"),
-    "differential.numerical_jacobian": C(differential.numerical_jacobian, arm=ARM3, q=Q3, h=1e-6, joints=("q",)),
-    "differential.T_euler": C(differential.T_euler, phi=[0.1, 0.5, 0.3], representation="euler_zyz"),
-    "differential.T_A": C(differential.T_A, phi=[0.1, 0.5, 0.3], representation="euler_zyz"),
-    "differential.euler_angles": C(differential.euler_angles, R=R, representation="euler_zyz", branch="positive"),
-    "differential.analytical_jacobian": C(differential.analytical_jacobian, arm=SIX, q=Q6, representation="euler_zyz",
+    "differential.jacobian_matrix": F(J=J36, name="J"),
+    "differential.conditioning": F(ratio=0.5, what="J⁻¹", where=""),
+    "differential.task_jacobian": F(J=Lazy(lambda: SIX.get().jacobian(Q6)), task="pose"),
+    "differential.numerical_jacobian": F(arm=ARM3, q=Q3, h=1e-6, joints=("q",)),
+    "differential.T_euler": F(phi=[0.1, 0.5, 0.3], representation="euler_zyz"),
+    "differential.T_A": F(phi=[0.1, 0.5, 0.3], representation="euler_zyz"),
+    "differential.euler_angles": F(R=R, representation="euler_zyz", branch="positive"),
+    "differential.analytical_jacobian": F(arm=SIX, q=Q6, representation="euler_zyz",
                                           branch="positive", joints=("q",)),
-    "differential.singular_values": C(differential.singular_values, J=J36),
-    "differential.rank": C(differential.rank, J=J36),
-    "differential.range_space": C(differential.range_space, J=J36),
-    "differential.null_space": C(differential.null_space, J=J36),
-    "differential.manipulability": C(differential.manipulability, J=J36),
-    "differential.velocity_ellipsoid": C(differential.velocity_ellipsoid, J=J36),
-    "differential.inverse": C(differential.inverse, J=J33),
-    "differential.pinv": C(differential.pinv, J=J36),
-    "differential.dls": C(differential.dls, J=J36, k=0.1),
-    "differential.null_projector": C(differential.null_projector, J=J36),
-    "differential.singularities": C(differential.singularities, arm=ARM2, q=Q2, tol=1e-6, joints=("q",)),
-    "differential.task_of": C(differential.task_of, arm=ARM2),
+    "differential.singular_values": F(J=J36),
+    "differential.rank": F(J=J36),
+    "differential.range_space": F(J=J36),
+    "differential.null_space": F(J=J36),
+    "differential.manipulability": F(J=J36),
+    "differential.velocity_ellipsoid": F(J=J36),
+    "differential.inverse": F(J=J33),
+    "differential.pinv": F(J=J36),
+    "differential.dls": F(J=J36, k=0.1),
+    "differential.null_projector": F(J=J36),
+    "differential.singularities": F(arm=ARM2, q=Q2, tol=1e-6, joints=("q",)),
+    "differential.task_of": F(arm=ARM2),
     # dynamics
-    "dynamics.physical": C(dynamics.physical, arm=ARM2),
-    "dynamics.physical_symbols": C(dynamics.physical_symbols, arm=ARM2, examples=3),
-    "dynamics.dynamic_parameters": C(dynamics.dynamic_parameters, phys=PHYS),
-    "dynamics.Model": C(dynamics.Model, arm=ARM2, derivation=Lazy(lambda: MODEL.get().symbolic), phys=PHYS,
+    "dynamics.physical": F(arm=ARM2),
+    "dynamics.physical_symbols": F(arm=ARM2, examples=3),
+    "dynamics.dynamic_parameters": F(phys=PHYS),
+    "dynamics.Model": F(arm=ARM2, derivation=Lazy(lambda: MODEL.get().symbolic), phys=PHYS,
                         examples=3),
     "dynamics.Model.with_parameters": M(MODEL, "with_parameters", ml2=60.0, examples=3),
     "dynamics.Model.in_physical_symbols": M(MODEL, "in_physical_symbols", expr=Lazy(lambda: MODEL.get().symbolic.g),
@@ -218,116 +223,114 @@ CASES = {
                                 joints=("q", "qd", "tau")),
     "dynamics.Model.kinetic_energy": M(MODEL, "kinetic_energy", q=Q2, qd=[0.1, -0.2], joints=("q", "qd")),
     "dynamics.Model.potential_energy": M(MODEL, "potential_energy", q=Q2, joints=("q",)),
-    "dynamics.lagrange": C(dynamics.lagrange, arm=Lazy(lambda: robots.load("pendulum")), examples=3),
-    "dynamics.integrate": C(dynamics.integrate, model=MODEL, q0=Q2, qd0=[0.0, 0.0], T=0.02, dt=1e-2,
+    "dynamics.lagrange": F(arm=Lazy(lambda: robots.load("pendulum")), examples=3),
+    "dynamics.integrate": F(model=MODEL, q0=Q2, qd0=[0.0, 0.0], T=0.02, dt=1e-2,
                             tau=np.array([1.0, 0.5]), method="rk4", he=np.ones(6), joints=("q0", "qd0", "tau"),
                             aliases={"T": ("T/dt",), "dt": ("T/dt",)}, examples=4),
-    "dynamics.newton_euler": C(dynamics.newton_euler, arm=ARM2, q=Q2, qd=[0.1, -0.2], qdd=[0.3, 0.1], phys=PHYS,
+    "dynamics.newton_euler": F(arm=ARM2, q=Q2, qd=[0.1, -0.2], qdd=[0.3, 0.1], phys=PHYS,
                                he=np.ones(6), joints=("q", "qd", "qdd")),
     # exercises (their checkers answer a bad answer with a verdict)
-    "exercises.demo": C(exercises.demo, checker=exercises.matrix, answer=[1.0, 2.0], expected=[1.0, 2.0],
+    "exercises.demo": F(checker=Lazy(lambda: exercises.matrix), answer=[1.0, 2.0], expected=[1.0, 2.0],
                         verdicts=("answer",), fixed=("checker",)),
-    "exercises.matrix": C(exercises.matrix, answer=[1.0, 2.0], expected=[1.0, 2.0], what="q", verdicts=("answer",)),
-    "exercises.rotation_matrix": C(exercises.rotation_matrix, answer=R, expected=R, what="R", verdicts=("answer",)),
-    "exercises.elementary_rotation": C(exercises.elementary_rotation, function=orientation.rotz, axis="z",
+    "exercises.matrix": F(answer=[1.0, 2.0], expected=[1.0, 2.0], what="q", verdicts=("answer",)),
+    "exercises.rotation_matrix": F(answer=R, expected=R, what="R", verdicts=("answer",)),
+    "exercises.elementary_rotation": F(function=Lazy(lambda: orientation.rotz), axis="z",
                                        verdicts=("function",), examples=3),
-    "exercises.euler_zyz": C(exercises.euler_zyz, R=R, answer=Lazy(lambda: orientation.rot_to_euler_zyz(R.get())),
+    "exercises.euler_zyz": F(R=R, answer=Lazy(lambda: orientation.rot_to_euler_zyz(R.get())),
                              verdicts=("answer",)),
-    "exercises.quaternion": C(exercises.quaternion, R=R, answer=Lazy(lambda: orientation.rot_to_quat(R.get())),
+    "exercises.quaternion": F(R=R, answer=Lazy(lambda: orientation.rot_to_quat(R.get())),
                               verdicts=("answer",)),
-    "exercises.angle_axis": C(exercises.angle_axis, R=R, theta=Lazy(lambda: orientation.rot_to_angle_axis(R.get())[0]),
+    "exercises.angle_axis": F(R=R, theta=Lazy(lambda: orientation.rot_to_angle_axis(R.get())[0]),
                               r=Lazy(lambda: orientation.rot_to_angle_axis(R.get())[1]), verdicts=("theta", "r")),
-    "exercises.homogeneous_inverse": C(exercises.homogeneous_inverse, A=T4, answer=Lazy(lambda: transforms.inverse(
-        T4.get())), verdicts=("answer",)),
-    "exercises.dh_table": C(exercises.dh_table, rows=[{"a": 1.0, "alpha": 0.0, "d": 0.0, "theta": 0.0, "joint": "R"},
-                                                      {"a": 1.0, "alpha": 0.0, "d": 0.0, "theta": 0.0, "joint": "R"}],
+    "exercises.homogeneous_inverse": F(A=T4, answer=Lazy(lambda: transforms.inverse(
+                                       T4.get())), verdicts=("answer",)),
+    "exercises.dh_table": F(rows=[{"a": 1.0, "alpha": 0.0, "d": 0.0, "theta": 0.0, "joint": "R"},
+                            {"a": 1.0, "alpha": 0.0, "d": 0.0, "theta": 0.0, "joint": "R"}],
                             robot=ARM2, samples=5, verdicts=("rows",), kinds={"rows": "object", "samples": "count"},
                             examples=3),
-    "exercises.joint_torques": C(exercises.joint_torques, tau=Lazy(lambda: J2.get().T @ [1.0, 2.0]), J=J2,
+    "exercises.joint_torques": F(tau=Lazy(lambda: J2.get().T @ [1.0, 2.0]), J=J2,
                                  gamma=[1.0, 2.0], verdicts=("tau",)),
-    "exercises.clik_gain": C(exercises.clik_gain, K=np.diag([50.0, 50.0]), m=2, verdicts=("K",), kinds={"m": "count"}),
-    "exercises.clik_error": C(exercises.clik_error, answer=1.0, errors=[1.0, 0.5, 0.1], verdicts=("answer",)),
-    "exercises.algorithm": C(exercises.algorithm, function=orientation.rotz, reference=orientation.rotz,
+    "exercises.clik_gain": F(K=np.diag([50.0, 50.0]), m=2, verdicts=("K",), kinds={"m": "count"}),
+    "exercises.clik_error": F(answer=1.0, errors=[1.0, 0.5, 0.1], verdicts=("answer",)),
+    "exercises.algorithm": F(function=Lazy(lambda: orientation.rotz), reference=Lazy(lambda: orientation.rotz),
                              inputs=[(0.1,), (0.2,)], verdicts=("function",), kinds={"inputs": "object"}, examples=3),
-    "exercises.prediction": C(exercises.prediction, answer="a", actual="a", options={"a": "up", "b": "down"},
+    "exercises.prediction": F(answer="a", actual="a", options={"a": "up", "b": "down"},
                               verdicts=("answer",), kinds={"options": "object"}),
     # ik
-    "ik.equivalent": C(ik.equivalent, arm=ARM2, q1=Q2, q2=[0.3 + 2 * np.pi, 0.9], tol=1e-9, joints=("q1", "q2")),
-    "ik.within_limits": C(ik.within_limits, arm=ARM2, sols=SOLS),
-    "ik.two_link_planar": C(ik.two_link_planar, arm=ARM2, p=[1.0, 1.0], limits=False),
-    "ik.three_link_planar": C(ik.three_link_planar, arm=ARM3, x=[0.8, 0.6, 0.3], limits=False,
+    "ik.equivalent": F(arm=ARM2, q1=Q2, q2=[0.3 + 2 * np.pi, 0.9], tol=1e-9, joints=("q1", "q2")),
+    "ik.within_limits": F(arm=ARM2, sols=SOLS),
+    "ik.two_link_planar": F(arm=ARM2, p=[1.0, 1.0], limits=False),
+    "ik.three_link_planar": F(arm=ARM3, x=[0.8, 0.6, 0.3], limits=False,
                               aliases={"x": ("x = [p_x, p_y, φ]", "p_W")}),
-    "ik.anthropomorphic": C(ik.anthropomorphic, arm=ANTHRO, p=[0.5, 0.3, 0.4], limits=False),
-    "ik.spherical_wrist": C(ik.spherical_wrist, arm=WRIST, R=R, limits=False),
-    "ik.anthropomorphic_spherical_wrist": C(ik.anthropomorphic_spherical_wrist, arm=SIX,
+    "ik.anthropomorphic": F(arm=ANTHRO, p=[0.5, 0.3, 0.4], limits=False),
+    "ik.spherical_wrist": F(arm=WRIST, R=R, limits=False),
+    "ik.anthropomorphic_spherical_wrist": F(arm=SIX,
                                             T=Lazy(lambda: SIX.get().fkine(Q6)), limits=False),
-    "ik.scara": C(ik.scara, arm=SCARA, p=Lazy(lambda: SCARA.get().fkine([0.3, 0.4, 0.1, 0.2])[:3, 3]), phi=0.5,
+    "ik.scara": F(arm=SCARA, p=Lazy(lambda: SCARA.get().fkine([0.3, 0.4, 0.1, 0.2])[:3, 3]), phi=0.5,
                   limits=False),
-    "ik.spherical": C(ik.spherical, arm=SPHERICAL, p=[0.3, 0.2, 0.5], limits=False),
+    "ik.spherical": F(arm=SPHERICAL, p=[0.3, 0.2, 0.5], limits=False),
     # objectives (lead)
-    "objectives.numeric_gradient": C(objectives.numeric_gradient, objective=Lazy(lambda: objectives.manipulability(
-        ARM3.get())), q=Q3, h=1e-6, joints=("q",)),
-    "objectives.manipulability": C(objectives.manipulability, arm=ARM3, task="planar_position"),
+    "objectives.numeric_gradient": F(objective=Lazy(lambda: objectives.manipulability(
+                                     ARM3.get())), q=Q3, h=1e-6, joints=("q",)),
+    "objectives.manipulability": F(arm=ARM3, task="planar_position"),
     "objectives.manipulability(arm).value": C(lambda: objectives.manipulability(ARM3.get()).value, factory=True, q=Q3,
                                               joints=("q",)),
     "objectives.manipulability(arm).gradient": C(lambda: objectives.manipulability(ARM3.get()).gradient, factory=True,
                                                  q=Q3, joints=("q",)),
-    "objectives.sines_squared": C(objectives.sines_squared, arm=ARM3, joints=(2, 3), kinds={"joints": "object"}),
-    "objectives.joint_limits": C(objectives.joint_limits, arm=ARM3),
+    "objectives.sines_squared": F(arm=ARM3, joints=(2, 3), kinds={"joints": "object"}),
+    "objectives.joint_limits": F(arm=ARM3),
     "objectives.joint_limits(arm).gradient": C(lambda: objectives.joint_limits(ARM3.get()).gradient, factory=True,
                                                q=Q3, joints=("q",)),
-    "objectives.obstacle": C(objectives.obstacle, arm=ARM3, center=[0.5, 0.5], radius=0.1),
+    "objectives.obstacle": F(arm=ARM3, center=[0.5, 0.5], radius=0.1),
     "objectives.obstacle(arm).value": C(lambda: objectives.obstacle(ARM3.get(), [0.5, 0.5], 0.1).value, factory=True,
                                         q=Q3, joints=("q",)),
     # orientation
-    "orientation.rotx": C(orientation.rotx, angle=0.3),
-    "orientation.roty": C(orientation.roty, angle=[0.3, 0.4]),
-    "orientation.rotz": C(orientation.rotz, angle=0.3),
-    "orientation.random_rotations": C(orientation.random_rotations, size=3, seed=1,
+    "orientation.rotx": F(angle=0.3),
+    "orientation.roty": F(angle=[0.3, 0.4]),
+    "orientation.rotz": F(angle=0.3),
+    "orientation.random_rotations": F(size=3, seed=1,
                                       kinds={"size": "count", "seed": "count"}),
-    "orientation.skew": C(orientation.skew, w=[0.1, 0.2, 0.3]),
-    "orientation.unskew": C(orientation.unskew, S=Lazy(lambda: orientation.skew([0.1, 0.2, 0.3])), tol=1e-9),
-    "orientation.is_rotation": C(orientation.is_rotation, R=R, tol=1e-6),
-    "orientation.product": C(orientation.product, mats=Lazy(lambda: [R.get(), R.get().T]), frame="current",
+    "orientation.skew": F(w=[0.1, 0.2, 0.3]),
+    "orientation.unskew": F(S=Lazy(lambda: orientation.skew([0.1, 0.2, 0.3])), tol=1e-9),
+    "orientation.is_rotation": F(R=R, tol=1e-6),
+    "orientation.product": F(mats=Lazy(lambda: [R.get(), R.get().T]), frame="current",
                              kinds={"mats": "object"}),
     "orientation.compose": C(lambda R1, R2, frame="current": orientation.compose(R1, R2, frame=frame), R1=R,
                              R2=np.eye(3), frame="fixed"),
-    "orientation.wrap": C(orientation.wrap, angle=[4.0, -4.0]),
-    "orientation.euler_zyz_to_rot": C(orientation.euler_zyz_to_rot, phi=[0.1, 0.2, 0.3]),
-    "orientation.rot_to_euler_zyz": C(orientation.rot_to_euler_zyz, R=R, branch="negative"),
-    "orientation.rpy_to_rot": C(orientation.rpy_to_rot, phi=[0.1, 0.2, 0.3]),
-    "orientation.rot_to_rpy": C(orientation.rot_to_rpy, R=R, branch="positive"),
-    "orientation.angle_axis_to_rot": C(orientation.angle_axis_to_rot, theta=0.4, r=[0.0, 0.6, 0.8]),
-    "orientation.rot_to_angle_axis": C(orientation.rot_to_angle_axis, R=R),
-    "orientation.angle_axis_to_quat": C(orientation.angle_axis_to_quat, theta=0.4, r=[0.0, 0.6, 0.8]),
-    "orientation.quat_to_rot": C(orientation.quat_to_rot, Q=[0.5, 0.5, 0.5, 0.5]),
-    "orientation.rot_to_quat": C(orientation.rot_to_quat, R=R),
-    "orientation.zyz_unchecked": C(orientation.zyz_unchecked, R=R, fixed=("R",), branch="positive"),
-    "orientation.quat_unchecked": C(orientation.quat_unchecked, R=R, fixed=("R",)),
-    "orientation.quat_mul": C(orientation.quat_mul, Q1=[0.5, 0.5, 0.5, 0.5], Q2=[1.0, 0, 0, 0]),
-    "orientation.quat_inv": C(orientation.quat_inv, Q=[0.5, 0.5, 0.5, 0.5]),
+    "orientation.wrap": F(angle=[4.0, -4.0]),
+    "orientation.euler_zyz_to_rot": F(phi=[0.1, 0.2, 0.3]),
+    "orientation.rot_to_euler_zyz": F(R=R, branch="negative"),
+    "orientation.rpy_to_rot": F(phi=[0.1, 0.2, 0.3]),
+    "orientation.rot_to_rpy": F(R=R, branch="positive"),
+    "orientation.angle_axis_to_rot": F(theta=0.4, r=[0.0, 0.6, 0.8]),
+    "orientation.rot_to_angle_axis": F(R=R),
+    "orientation.angle_axis_to_quat": F(theta=0.4, r=[0.0, 0.6, 0.8]),
+    "orientation.quat_to_rot": F(Q=[0.5, 0.5, 0.5, 0.5]),
+    "orientation.rot_to_quat": F(R=R),
+    "orientation.quat_mul": F(Q1=[0.5, 0.5, 0.5, 0.5], Q2=[1.0, 0, 0, 0]),
+    "orientation.quat_inv": F(Q=[0.5, 0.5, 0.5, 0.5]),
     # peers (lead)
-    "peers.pinocchio_model": C(lambda arm, with_dynamics=None: importlib.import_module("robmod.peers").pinocchio_model(
-        arm, with_dynamics), arm=ARM2, with_dynamics=True, kinds={"with_dynamics": "flag"}, examples=3),
-    # plot
-    "plot.axes": C(plot.axes, dim=2, figsize=(3.0, 3.0), kinds={"dim": "count"}, examples=3),
-    "plot.frame": C(plot.frame, T=T4, scale=0.1, label="A", dim=3, kinds={"dim": "count"}, examples=3),
-    "plot.arm": C(plot.arm, robot=ARM3, q=Q3, frames=True, joints=("q",), examples=3),
-    "plot.solutions": C(plot.solutions, robot=ARM2, sols=SOLS, examples=3),
-    "plot.workspace": C(plot.workspace, robot=ARM2, samples=100, seed=0, kinds={"samples": "count", "seed": "count"},
-                        examples=3),
-    "plot.rotation": C(plot.rotation, R=R, label="R", examples=3),
-    "plot.ellipse": C(plot.ellipse, center=[0.0, 0.0, 0.0], U=np.eye(2), lengths=[1.0, 0.5], examples=3),
-    "plot.velocity_ellipse": C(plot.velocity_ellipse, robot=ARM2, q=Q2, scale=0.3, force=True, joints=("q",),
+    "peers.pinocchio_model": F(arm=ARM2, with_dynamics=True, kinds={"with_dynamics": "flag"},
                                examples=3),
-    "plot.clik_report": C(plot.clik_report, res=RESULT, arm=ARM2, examples=3),
-    "plot.clik_compare": C(plot.clik_compare, results=Lazy(lambda: [RESULT.get()]), labels=["a"],
+    # plot
+    "plot.axes": F(dim=2, figsize=(3.0, 3.0), kinds={"dim": "count"}, examples=3),
+    "plot.frame": F(T=T4, scale=0.1, label="A", dim=3, kinds={"dim": "count"}, examples=3),
+    "plot.arm": F(robot=ARM3, q=Q3, frames=True, joints=("q",), examples=3),
+    "plot.solutions": F(robot=ARM2, sols=SOLS, examples=3),
+    "plot.workspace": F(robot=ARM2, samples=100, seed=0, kinds={"samples": "count", "seed": "count"},
+                        examples=3),
+    "plot.rotation": F(R=R, label="R", examples=3),
+    "plot.ellipse": F(center=[0.0, 0.0, 0.0], U=np.eye(2), lengths=[1.0, 0.5], examples=3),
+    "plot.velocity_ellipse": F(robot=ARM2, q=Q2, scale=0.3, force=True, joints=("q",),
+                               examples=3),
+    "plot.clik_report": F(res=RESULT, arm=ARM2, examples=3),
+    "plot.clik_compare": F(results=Lazy(lambda: [RESULT.get()]), labels=["a"],
                            quantity="position_error", kinds={"results": "object", "labels": "object"}, examples=3),
-    "plot.animate": C(plot.animate, robot=ARM2, q=QTRAJ, frames=3, kinds={"frames": "count"}, joints=("q",),
+    "plot.animate": F(robot=ARM2, q=QTRAJ, frames=3, kinds={"frames": "count"}, joints=("q",),
                       examples=3),
-    "plot.dh": C(plot.dh, robot=ARM2, q=Q2, joints=("q",), examples=3),
-    "plot.ellipse_axes": C(plot.ellipse_axes, J=J36, scale=0.3, force=True, cap=5.0),
-    "plot.frame_indices": C(plot.frame_indices, t=Lazy(lambda: np.linspace(0, 1, 5)), q=QTRAJ, frames=3,
+    "plot.dh": F(robot=ARM2, q=Q2, joints=("q",), examples=3),
+    "plot.ellipse_axes": F(J=J36, scale=0.3, force=True, cap=5.0),
+    "plot.frame_indices": F(t=Lazy(lambda: np.linspace(0, 1, 5)), q=QTRAJ, frames=3,
                             kinds={"frames": "count"}, joints=("q",)),
     "plot.FrameDrawing": C(lambda T, scale=0.1: plot.FrameDrawing(plot.axes(3), T, scale), T=T4, scale=0.1, examples=3),
     "plot.FrameDrawing.update": M(Lazy(lambda: plot.FrameDrawing(plot.axes(3), T4.get())), "update", T=T4, examples=3),
@@ -340,103 +343,103 @@ CASES = {
                              center=[0.0, 0.0], U=np.eye(2), lengths=[1.0, 0.5], examples=3),
     "plot.EllipseDrawing.update": M(Lazy(lambda: plot.EllipseDrawing(plot.axes(2), [0.0, 0.0], np.eye(2), [1.0, 0.5])),
                                     "update", center=[0.0, 0.0], U=np.eye(2), lengths=[1.0, 0.5], examples=3),
-    "plot.ClikReport": C(plot.ClikReport, res=RESULT, arm=ARM2, examples=3),
+    "plot.ClikReport": F(res=RESULT, arm=ARM2, examples=3),
     "plot.ClikReport.update": M(Lazy(lambda: plot.ClikReport(RESULT.get(), ARM2.get())), "update", res=RESULT,
                                 examples=3),
     # grading (the nbgrader contract of the exercises)
-    "grading.exercise_pairs": C(lambda nb: importlib.import_module("robmod.grading").exercise_pairs(nb), nb=NOTEBOOK,
-                                kinds={"nb": "object"}),
-    "grading.check_contract": C(lambda nb, name="the notebook": importlib.import_module("robmod.grading").check_contract(
-        nb, name), nb=NOTEBOOK, name="ex", kinds={"nb": "object"}),
-    "grading.mark": C(lambda nb, points=1: importlib.import_module("robmod.grading").mark(nb, points), nb=NOTEBOOK,
-                      points=1, kinds={"nb": "object", "points": "count"}),
+    "grading.exercise_pairs": F(nb=NOTEBOOK, kinds={"nb": "object"}),
+    "grading.check_contract": F(nb=NOTEBOOK, name="ex", kinds={"nb": "object"}),
+    "grading.mark": F(nb=NOTEBOOK, points=1, kinds={"nb": "object", "points": "count"}),
     # robots
-    "robots.evaluate": C(robots.evaluate, expr="a1/2 + pi", names={"a1": 1.0, "pi": math.pi},
+    "robots.evaluate": F(expr="a1/2 + pi", names={"a1": 1.0, "pi": math.pi},
                          kinds={"expr": "object", "names": "object"},
                          aliases={"expr": ("expression", "must be a finite number")}),
     "robots.names": C(robots.names),
-    "robots.path_of": C(robots.path_of, name="two_link_planar", aliases={"name": ("robot",)}),
-    "robots.read": C(robots.read, name="two_link_planar", aliases={"name": ("robot",)}),
-    "robots.symbol_name": C(robots.symbol_name, name="a2"),
-    "robots.parameters": C(robots.parameters, spec=Lazy(lambda: robots.read("two_link_planar")), overrides={"a1": 0.5},
+    "robots.path_of": F(name="two_link_planar", aliases={"name": ("robot",)}),
+    "robots.read": F(name="two_link_planar", aliases={"name": ("robot",)}),
+    "robots.symbol_name": F(name="a2"),
+    "robots.parameters": F(spec=Lazy(lambda: robots.read("two_link_planar")), overrides={"a1": 0.5},
                            kinds={"spec": "object", "overrides": "object"}),
-    "robots.link_rows": C(robots.link_rows, spec=Lazy(lambda: robots.read("two_link_planar")), kinds={"spec": "object"}),
-    "robots.load": C(robots.load, name="two_link_planar", a1=0.5, aliases={"name": ("robot",)}),
+    "robots.link_rows": F(spec=Lazy(lambda: robots.read("two_link_planar")),
+                          kinds={"spec": "object"}),
+    "robots.load": F(name="two_link_planar", a1=0.5, aliases={"name": ("robot",)}),
     # statics
-    "statics.joint_torques": C(statics.joint_torques, J=J2, gamma=[1.0, 2.0], aliases={"gamma": ("γ",)}),
-    "statics.unbalanced_forces": C(statics.unbalanced_forces, J=J36, tol=1e-10),
-    "statics.force_ellipsoid": C(statics.force_ellipsoid, J=J36, allow_inf=True),
+    "statics.joint_torques": F(J=J2, gamma=[1.0, 2.0], aliases={"gamma": ("γ",)}),
+    "statics.unbalanced_forces": F(J=J36, tol=1e-10),
+    "statics.force_ellipsoid": F(J=J36, allow_inf=True),
     # symbolic (lead)
-    "symbolic.parameter_symbols": C(symbolic.parameter_symbols, arm=ARM2, examples=3),
-    "symbolic.parameter_values": C(symbolic.parameter_values, arm=ARM2, examples=3),
-    "symbolic.joint_symbols": C(symbolic.joint_symbols, arm=ARM2, examples=3),
-    "symbolic.base": C(symbolic.base, arm=ARM2, examples=3),
-    "symbolic.tool": C(symbolic.tool, arm=ARM2, examples=3),
-    "symbolic.rotx": C(symbolic.rotx, a=0.3, examples=3),
-    "symbolic.roty": C(symbolic.roty, a=0.3, examples=3),
-    "symbolic.rotz": C(symbolic.rotz, a=0.3, examples=3),
-    "symbolic.skew": C(symbolic.skew, w=[1, 2, 3], examples=3),
-    "symbolic.dh_matrix": C(symbolic.dh_matrix, a=1, alpha=0, d=0, theta=0, examples=3),
-    "symbolic.dh_matrices": C(symbolic.dh_matrices, arm=ARM2, examples=3),
-    "symbolic.simplify": C(symbolic.simplify, M=Lazy(lambda: symbolic.fkine(ARM2.get())), kinds={"M": "object"},
+    "symbolic.parameter_symbols": F(arm=ARM2, examples=3),
+    "symbolic.parameter_values": F(arm=ARM2, examples=3),
+    "symbolic.joint_symbols": F(arm=ARM2, examples=3),
+    "symbolic.base": F(arm=ARM2, examples=3),
+    "symbolic.tool": F(arm=ARM2, examples=3),
+    "symbolic.rotx": F(a=0.3, examples=3),
+    "symbolic.roty": F(a=0.3, examples=3),
+    "symbolic.rotz": F(a=0.3, examples=3),
+    "symbolic.skew": F(w=[1, 2, 3], examples=3),
+    "symbolic.dh_matrix": F(a=1, alpha=0, d=0, theta=0, examples=3),
+    "symbolic.dh_matrices": F(arm=ARM2, examples=3),
+    "symbolic.simplify": F(M=Lazy(lambda: symbolic.fkine(ARM2.get())), kinds={"M": "object"},
                            examples=3),
-    "symbolic.frames": C(symbolic.frames, arm=ARM2, base=True, examples=3),
-    "symbolic.fkine": C(symbolic.fkine, arm=ARM2, base=True, tool=True, examples=3),
-    "symbolic.jacobian": C(symbolic.jacobian, arm=ARM2, examples=3),
-    "symbolic.CompiledKinematics": C(symbolic.CompiledKinematics, arm=ARM2, examples=3),
-    "symbolic.compact": C(symbolic.compact, expr=EXPR, arm=ARM2, kinds={"expr": "object"}, examples=3),
-    "symbolic.from_compact": C(symbolic.from_compact, expr=Lazy(lambda: symbolic.compact(EXPR.get())),
+    "symbolic.frames": F(arm=ARM2, base=True, examples=3),
+    "symbolic.fkine": F(arm=ARM2, base=True, tool=True, examples=3),
+    "symbolic.jacobian": F(arm=ARM2, examples=3),
+    "symbolic.CompiledKinematics": F(arm=ARM2, examples=3),
+    "symbolic.compact": F(expr=EXPR, arm=ARM2, kinds={"expr": "object"}, examples=3),
+    "symbolic.from_compact": F(expr=Lazy(lambda: symbolic.compact(EXPR.get())),
                                kinds={"expr": "object"}, examples=3),
-    "symbolic.equal": C(symbolic.equal, A=EXPR, B=EXPR, kinds={"A": "object", "B": "object"}, examples=3),
-    "symbolic.latex": C(symbolic.latex, expr=EXPR, kinds={"expr": "object"}, examples=3),
-    "symbolic.show": C(symbolic.show, name="p_x", expr=EXPR, kinds={"expr": "object"}, examples=3),
-    "symbolic.numeric": C(symbolic.numeric, expr=EXPR, arm=ARM2, q=Q2, kinds={"expr": "object"}, joints=("q",),
+    "symbolic.equal": F(A=EXPR, B=EXPR, kinds={"A": "object", "B": "object"}, examples=3),
+    "symbolic.latex": F(expr=EXPR, kinds={"expr": "object"}, examples=3),
+    "symbolic.show": F(name="p_x", expr=EXPR, kinds={"expr": "object"}, examples=3),
+    "symbolic.numeric": F(expr=EXPR, arm=ARM2, q=Q2, kinds={"expr": "object"}, joints=("q",),
                           examples=3),
     # trajectory
-    "trajectory.sinusoidal": C(trajectory.sinusoidal, L=1.0, T=2.0),
-    "trajectory.cubic": C(trajectory.cubic, L=1.0, T=2.0),
-    "trajectory.quintic": C(trajectory.quintic, L=1.0, T=2.0),
-    "trajectory.trapezoidal": C(trajectory.trapezoidal, L=1.0, T=2.0, vmax=0.75),
+    "trajectory.sinusoidal": F(L=1.0, T=2.0),
+    "trajectory.cubic": F(L=1.0, T=2.0),
+    "trajectory.quintic": F(L=1.0, T=2.0),
+    "trajectory.trapezoidal": F(L=1.0, T=2.0, vmax=0.75),
     "trajectory.sinusoidal(L, T).s": C(lambda: trajectory.sinusoidal(1.0, 2.0).s, factory=True, t=[0.0, 0.5, 1.0]),
     "trajectory.quintic(L, T).sddot": C(lambda: trajectory.quintic(1.0, 2.0).sddot, factory=True, t=0.5),
     "trajectory.trapezoidal(L, T).sdot": C(lambda: trajectory.trapezoidal(1.0, 2.0).sdot, factory=True, t=[0.1, 1.9]),
-    "trajectory.Timing": C(trajectory.Timing, s=np.sin, sdot=np.cos, sddot=np.sin, L=1.0, T=1.0),
-    "trajectory.Reference": C(trajectory.Reference, x=np.sin, xdot=np.cos, xddot=np.sin),
+    "trajectory.Timing": F(s=np.sin, sdot=np.cos, sddot=np.sin, L=1.0, T=1.0),
+    "trajectory.Reference": F(x=np.sin, xdot=np.cos, xddot=np.sin),
     "trajectory.Reference.components": M(Lazy(lambda: trajectory.constant([1.0, 2.0, 3.0])), "components", index=1,
                                          kinds={"index": "count"}),
     "trajectory.Reference.sample": M(Lazy(lambda: trajectory.segment([0.0, 0.0], [1.0, 1.0], LAW.get())), "sample",
                                      t=[0.0, 0.05, 0.1]),
-    "trajectory.constant": C(trajectory.constant, x=[1.0, 2.0]),
-    "trajectory.segment": C(trajectory.segment, p0=[0.0, 0.0], p1=[1.0, 1.0], timing=LAW),
-    "trajectory.circle": C(trajectory.circle, center=[0.0, 0.0, 0.0], radius=0.5, timing=LAW, normal=[0.0, 0.0, 1.0],
+    "trajectory.constant": F(x=[1.0, 2.0]),
+    "trajectory.segment": F(p0=[0.0, 0.0], p1=[1.0, 1.0], timing=LAW),
+    "trajectory.circle": F(center=[0.0, 0.0, 0.0], radius=0.5, timing=LAW, normal=[0.0, 0.0, 1.0],
                            start=[1.0, 0.0, 0.0]),
-    "trajectory.rotation_about_axis": C(trajectory.rotation_about_axis, R0=R, axis=[0.0, 0.0, 1.0], timing=LAW),
+    "trajectory.rotation_about_axis": F(R0=R, axis=[0.0, 0.0, 1.0], timing=LAW),
     "trajectory.stack": C(lambda ref1, ref2: trajectory.stack(ref1, ref2), ref1=REF, ref2=REF,
                           aliases={"ref1": ("refs[0]",), "ref2": ("refs[1]",)}),
     # transforms
-    "transforms.homogeneous": C(transforms.homogeneous, R=R, p=[0.1, 0.2, 0.3]),
-    "transforms.check": C(transforms.check, A=T4, name="A"),
-    "transforms.inverse": C(transforms.inverse, A=T4),
-    "transforms.apply": C(transforms.apply, A=T4, points=[1.0, 2.0, 3.0]),
+    "transforms.homogeneous": F(R=R, p=[0.1, 0.2, 0.3]),
+    "transforms.check": F(A=T4, name="A"),
+    "transforms.inverse": F(A=T4),
+    "transforms.apply": F(A=T4, points=[1.0, 2.0, 3.0]),
     "transforms.compose": C(lambda A1, A2, frame="current": transforms.compose(A1, A2, frame=frame), A1=T4,
                             A2=np.eye(4), frame="current"),
     # widgets
-    "widgets.joint_ranges": C(lambda arm: importlib.import_module("robmod.widgets").joint_ranges(arm), arm=ARM3),
-    "widgets.arm_sliders": C(lambda arm, q0=None, frames=True: importlib.import_module("robmod.widgets").arm_sliders(
-        arm, q0, frames), arm=ARM2, q0=Q2, frames=True, joints=("q0",), examples=3),
-    "widgets.jacobian_explorer": C(lambda arm, q0=None, task=None, scale=0.3, force=False: importlib.import_module(
-        "robmod.widgets").jacobian_explorer(arm, q0, task, scale, force), arm=ARM2, q0=Q2, task="planar_position",
-        scale=0.3, force=False, joints=("q0",), examples=3),
-    "widgets.rotation_explorer": C(lambda angles=(0.5, 0.6, -0.3), representation="ZYZ Euler": importlib.import_module(
-        "robmod.widgets").rotation_explorer(angles, representation), angles=(0.5, 0.6, -0.3),
-        representation="ZYZ Euler", examples=3),
-    "widgets.interactive_output": C(lambda f, controls: importlib.import_module("robmod.widgets").interactive_output(
-        f, controls), f=print, controls=Lazy(lambda: {"x": importlib.import_module("ipywidgets").FloatSlider(0.5)}),
-        kinds={"controls": "object"}, examples=3),
+    "widgets.arm_sliders": F(arm=ARM2, q0=Q2, frames=True, joints=("q0",), examples=3),
+    "widgets.jacobian_explorer": F(arm=ARM2, q0=Q2, task="planar_position", scale=0.3,
+                                   force=False, joints=("q0",), examples=3),
+    "widgets.rotation_explorer": F(angles=(0.5, 0.6, -0.3), representation="ZYZ Euler",
+                                   examples=3),
+    "widgets.clik_gains": F(arm=ARM2, gains={"K": (50.0, 10.0, 100.0)}, kinds={"gains": "object"},
+                            run=lambda K=50.0: clik.simulate(ARM2.get(), REF.get(), Q2, task="planar_position", K=K,
+                            T=0.05, dt=1e-2), examples=3),
+    "widgets.interactive_output": F(f=print, kinds={"controls": "object"}, examples=3,
+                                    controls=Lazy(lambda: {"x": importlib.import_module("ipywidgets").FloatSlider()})),
 }
 
 #: Public callables with no case, and why: records the library builds from checked values, exceptions, verdicts.
 EXEMPT = {
+    "arm.dh_matrix": "the one DH formula, for numpy arrays and sympy expressions alike: it computes with what comes; "
+                     "every public entry point that feeds it (SerialArm, symbolic, peers) checks its input first",
+    "arm.cross": "a formula primitive of jacobian_column, for numpy and sympy alike (see arm.dh_matrix)",
+    "arm.jacobian_column": "the one Jacobian-column formula, for numpy and sympy alike (see arm.dh_matrix)",
     "dynamics.Physical": "a record that dynamics.physical fills from the checked robot file",
     "dynamics.Derivation": "a record of the sympy derivation, built by dynamics.lagrange",
     "dynamics.Simulation": "a record of a run, built by dynamics.integrate",
@@ -557,7 +560,8 @@ def _array_values(a, cls, n, joint):
             lambda h: st.sampled_from([a * 0 + h if not isinstance(h, int) else h, a * 1e300 if a.size else h]))
     if cls == "wrong joint count" and joint:
         fewer = [np.zeros(shape[:-1] + (n - 1,))] if n > 1 else []
-        return st.sampled_from(fewer + [np.zeros(shape[:-1] + (n + 1,)), np.zeros((3, n + 1)), np.zeros(shape[:-1] + (n + 3,))])
+        more = [np.zeros(shape[:-1] + (n + 1,)), np.zeros((3, n + 1)), np.zeros(shape[:-1] + (n + 3,))]
+        return st.sampled_from(fewer + more)
     return None
 
 
@@ -626,15 +630,26 @@ def finite(result, allow_inf=False, depth=0):
     return True
 
 
+def resolve(key, case):
+    """The callable a case calls: the function its key names, looked up now; a made object's method; a lambda."""
+    if case.target is None:
+        module, *path = key.split(".")
+        obj = importlib.import_module(f"robmod.{module}")
+        for attr in path:
+            obj = getattr(obj, attr)
+        return obj
+    return case.target() if case.factory else case.target
+
+
 def mentions(message, names, bad):
     """True when the message names the argument (or an alias), or quotes the bad string itself ("unknown robot 'x'")."""
     quoted = isinstance(bad, str) and len(bad) > 1 and repr(bad) in message
     return quoted or any(re.search(rf"(?<![\w]){re.escape(n)}(?![\w])", message) for n in names)
 
 
-def call(case, name, bad):
+def call(key, case, name, bad):
     """Call ``case`` with argument ``name`` replaced by ``bad``: the outcome, and the message for a report."""
-    target = case.target() if case.factory else case.target
+    target = resolve(key, case)
     kwargs = {k: fresh(v) for k, v in case.args.items()}
     kwargs[name] = bad
     names = (name, *case.aliases.get(name, ()))
@@ -678,7 +693,7 @@ GOOD = {"refused", "refused (verdict)", "stopped, with err.result", "returned a 
 
 
 def _params():
-    for key, case in CASES.items():
+    for key in CASES:
         for cls in CLASSES:
             why = XFAIL.get(key, {}).get(cls)
             marks = [pytest.mark.xfail(strict=True, reason=why)] if why else []
@@ -689,6 +704,7 @@ def _params():
 def test_bad_input_is_refused_by_name_or_gives_a_finite_result(key, cls):
     case = CASES[key]
     try:
+        resolve(key, case)
         options = strategies(case, cls)
     except Exception as exc:  # noqa: BLE001 — the valid call itself could not be made
         pytest.fail(f"the valid arguments of {key} could not be made: {type(exc).__name__}: {exc}")
@@ -701,7 +717,7 @@ def test_bad_input_is_refused_by_name_or_gives_a_finite_result(key, cls):
     def check(data):
         name = data.draw(st.sampled_from(sorted(options)), label="argument")
         bad = data.draw(options[name], label="value")
-        outcome, message = call(case, name, bad)
+        outcome, message = call(key, case, name, bad)
         TALLY[cls][outcome] += 1
         BY_CASE[key][cls][outcome] += 1
         if outcome not in GOOD:
@@ -735,6 +751,17 @@ def public_callables():
     return out
 
 
+def test_every_case_is_a_public_callable():
+    """A case whose function was renamed or removed is stale: rename or delete it."""
+    public = set(public_callables())
+    stale = [key for key, case in CASES.items() if case.target is None and key not in public]
+    assert not stale, f"cases for callables that are no longer public: {stale}"
+
+
+def test_every_xfail_is_a_case():
+    assert set(XFAIL) <= set(CASES) and all(set(v) <= set(CLASSES) for v in XFAIL.values())
+
+
 def test_every_public_function_has_a_case():
     """The suite covers every public function: a new one needs a case here (or a reason in EXEMPT)."""
     covered = set(CASES) | set(EXEMPT)
@@ -759,7 +786,7 @@ def tally():
             for line in lines:
                 cls, broken = line.split(": ", 1)
                 table.setdefault(key, {}).setdefault(cls, _reason(key, broken))
-        table = {k: v for k, v in table.items() if v}
+        table = {k: v for k, v in table.items() if v and k in CASES}
         XFAIL_FILE.write_text(json.dumps(table, indent=1, ensure_ascii=False) + "\n", encoding="utf-8")
     by_case = {k: {c: dict(o) for c, o in v.items()} for k, v in BY_CASE.items()}
     out.write_text(json.dumps({"inputs": total, "classes": classes, "failures": FAILURES, "by_case": by_case},

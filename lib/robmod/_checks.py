@@ -22,7 +22,7 @@ MAX_MAGNITUDE = 1e150
 
 
 def describe(x):
-    """What came, in a few words for a message: ``array of shape (2, 3) and dtype int64``, ``str 'abc'``."""
+    """What came, in a few words for a message: "an array of shape (2, 3) and dtype int64", "str 'abc'"."""
     if isinstance(x, np.ndarray):
         kind = {"U": "strings", "S": "bytes", "b": "booleans", "c": "complex numbers"}.get(x.dtype.kind)
         return f"an array of {kind} of shape {x.shape}" if kind else f"an array of shape {x.shape} and dtype {x.dtype}"
@@ -50,7 +50,7 @@ def real_array(x, name, expected="an array of real numbers"):
     before numpy can turn them into nan (``np.asarray(None, float)`` is nan) or into its own message. Values may
     still be inf or nan: :func:`finite` refuses those.
     """
-    if x is None or isinstance(x, (str, bytes, dict, set, bool, np.bool_)) or callable(x) and not hasattr(x, "shape"):
+    if x is None or isinstance(x, (str, bytes, dict, set, bool, np.bool_)) or (callable(x) and not hasattr(x, "shape")):
         raise TypeError(f"{name} must be {expected}; got {describe(x)}")
     try:
         arr = np.asarray(x)

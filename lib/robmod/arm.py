@@ -18,7 +18,7 @@ import numpy as np
 from numpy.typing import ArrayLike
 
 from . import transforms
-from ._checks import rotations, vectors
+from ._checks import describe, numbers, rotations, samples, vectors
 
 JOINT_TYPES = ("R", "P")
 
@@ -88,7 +88,10 @@ class Link:
                 raise ValueError(f"link field {field} must be a finite number; got {value!r}")
             object.__setattr__(self, field, float(value))
         if self.qlim is not None:
-            lo, hi = (float(v) for v in self.qlim)
+            lim = numbers(self.qlim, "qlim", "[lower, upper]: two finite numbers")
+            if lim.shape != (2,):
+                raise ValueError(f"qlim must be [lower, upper]: two finite numbers; got shape {lim.shape}")
+            lo, hi = (float(v) for v in lim)
             if not lo < hi:
                 raise ValueError(f"qlim must be [lower, upper] with lower < upper; got {list(self.qlim)}")
             object.__setattr__(self, "qlim", (lo, hi))
@@ -110,9 +113,14 @@ class SerialArm:
     """
 
     def __init__(self, links, base=None, tool=None, name="", title="", source="", first_joint=1, spec=None):
+        if isinstance(links, Link) or not isinstance(links, (list, tuple)):
+            raise TypeError(f"links must be a list or tuple of Link objects; got {describe(links)}")
         links = tuple(links)
         if not links or not all(isinstance(link, Link) for link in links):
             raise ValueError(f"links must be a non-empty sequence of Link objects; got {links!r:.80}")
+        if isinstance(first_joint, (bool, np.bool_)) or not isinstance(first_joint, (int, np.integer)):
+            raise TypeError(f"first_joint must be an int (0 or 1, the number of the first joint); got "
+                            f"{describe(first_joint)}")
         set_ = lambda k, v: object.__setattr__(self, k, v)  # noqa: E731 — the only writes, here in __init__
         set_("links", links)
         for key, value in (("base", base), ("tool", tool)):
@@ -171,6 +179,8 @@ class SerialArm:
 
     def file_table(self, key):
         """A table of the robot file this arm was loaded from (e.g. "dynamics", "links"), or None."""
+        if not isinstance(key, str):
+            raise TypeError(f"key must be the name of a robot-file table (a str); got {describe(key)}")
         return (self.spec or {}).get(key)
 
     @property
@@ -213,7 +223,7 @@ class SerialArm:
     def check_q(self, q: ArrayLike, name: str = "q") -> np.ndarray:
         """``q`` as a float array ``(..., n)``; ValueError naming n and the shape that came otherwise."""
         return vectors(q, self.n, name, f"{name} must have {self.n} joint values in its last axis for {self.label}; "
-                                        f"got shape {np.shape(q)}")
+                                        "got shape {shape}")
 
     @property
     def label(self):
@@ -357,10 +367,12 @@ class SerialArm:
         return np.stack(pts, axis=-2)
 
     def random_q(self, size, seed=0):
-        """``size`` configurations drawn uniformly within :meth:`joint_ranges`, seeded."""
+        """``size`` configurations drawn uniformly within :meth:`joint_ranges`, seeded: ``(*size, n)``."""
+        shape = samples(size, "size")
+        if isinstance(seed, (bool, np.bool_)) or not isinstance(seed, (int, np.integer)) or seed < 0:
+            raise TypeError(f"seed must be an int ≥ 0; got {describe(seed)}")
         lim = self.joint_ranges()
-        rng = np.random.default_rng(seed)
-        return rng.uniform(lim[:, 0], lim[:, 1], size=np.atleast_1d(size).tolist() + [self.n])
+        return np.random.default_rng(int(seed)).uniform(lim[:, 0], lim[:, 1], size=shape + (self.n,))
 
     def __repr__(self):
         rows = [f"{self.title or 'SerialArm'} ({self.joint_types}, n = {self.n})"]

@@ -38,7 +38,7 @@ from numpy.typing import ArrayLike
 
 from . import differential as dk
 from . import orientation as ori
-from ._checks import choice, real_array
+from ._checks import choice, describe, real_array, serial_arm, vectors
 from .errors import ConvergenceWarning, DivergenceError, SingularityError
 
 SCHEMES = ("open_loop", "inverse", "pseudo_inverse", "transpose", "second_order", "dls")
@@ -83,9 +83,9 @@ def _quaternion(M, v):
     """e_O = η_e ε_d − η_d ε_e − S(ε_d) ε_e, eq. (3.91): the vector part of Q_d ∗ Q_e⁻¹, with Q_e's sign chosen
     so that Q_dᵀ Q_e ≥ 0; that quaternion is the one of Mᵀ = R_d R_eᵀ, so e_O = v / (4 η) with η = ½ √(1 + tr M)."""
     eta = 0.5 * math.sqrt(max(1.0 + M[0][0] + M[1][1] + M[2][2], 0.0))
-    if eta > 0.1:
+    if eta > 1e-3:  # the error of v / (4 η) is about 1e-16 / η: 1e-13 at most here
         return [x / (4.0 * eta) for x in v]
-    Q = ori.rot_to_quat(np.array(M).T)  # near a half turn v/η is 0/0: the robust conversion instead
+    Q = ori.rot_to_quat(np.array(M).T, assume_valid=True)  # near a half turn v/η is 0/0: the robust conversion
     return Q[1:].tolist()
 
 
@@ -110,7 +110,7 @@ def angle_axis_error(R_e: ArrayLike, R_d: ArrayLike) -> tuple[np.ndarray, np.nda
     >>> e.round(6), round(float(np.sin(0.5)), 6)
     (array([0.      , 0.      , 0.479426]), 0.479426)
     """
-    M = _relative_rotation(ori.rotations(R_e, "R_e"), ori.rotations(R_d, "R_d"))
+    M = _relative_rotation(*_pair(R_e, R_d))
     e, L = _angle_axis(M, _vex2(M))
     return np.array(e), np.array(L)
 
@@ -133,12 +133,24 @@ def quaternion_error(R_e: ArrayLike, R_d: ArrayLike) -> np.ndarray:
     >>> quaternion_error(np.eye(3), ori.rotz(0.5)).round(6), round(float(np.sin(0.25)), 6)
     (array([0.      , 0.      , 0.247404]), 0.247404)
     """
-    M = _relative_rotation(ori.rotations(R_e, "R_e"), ori.rotations(R_d, "R_d"))
+    M = _relative_rotation(*_pair(R_e, R_d))
     return np.array(_quaternion(M, _vex2(M)))
+
+
+def _pair(R_e, R_d):
+    """R_e and R_d checked: each one 3 × 3 rotation."""
+    out = []
+    for name, R in (("R_e", R_e), ("R_d", R_d)):
+        R = ori.rotations(R, name)
+        if R.shape != (3, 3):
+            raise ValueError(f"{name} must be one 3 × 3 rotation; got shape {R.shape}")
+        out.append(R)
+    return out
 
 
 def nearest_euler_zyz(R, phi_ref):
     """The ZYZ angles of R (either branch, any 2π shift) nearest to ``phi_ref``: a continuous φ_e(t); batched."""
+    R, phi_ref = ori.rotations(R, "R"), vectors(phi_ref, 3, "phi_ref")
     cands = np.stack([ori.rot_to_euler_zyz(R, b, assume_valid=True) for b in ("positive", "negative")])
     cands = phi_ref + ori.wrap(cands - phi_ref)
     pick = np.argmin(np.abs(cands - phi_ref).sum(axis=-1), axis=0)
@@ -146,6 +158,10 @@ def nearest_euler_zyz(R, phi_ref):
 
 
 # --- small linear algebra on Python floats (a list of rows is a matrix) -----------------------------------------
+
+def _add_scaled(a, g, b):
+    return a + g * b
+
 
 def _matvec(A, x):
     return [sum(map(operator.mul, row, x)) for row in A]
@@ -180,6 +196,11 @@ def _solve(G, b):
         (a, c, f), (d, e, g), (h, i, j) = G
         A, B, C = e * j - g * i, g * h - d * j, d * i - e * h  # first column of the adjugate's transpose
         det = a * A + c * B + f * C
+        F2 = a * a + c * c + f * f + d * d + e * e + g * g + h * h + i * i + j * j
+        if det * det >= dk.NEAR_SINGULAR_TOL ** 2 * F2 * F2 * max(F2, 1.0):  # |det| ≥ tol ‖G‖_F² max(‖G‖_F, 1)
+            return [(A * b[0] + (f * i - c * j) * b[1] + (c * g - f * e) * b[2]) / det,
+                    (B * b[0] + (a * j - f * h) * b[1] + (f * d - a * g) * b[2]) / det,
+                    (C * b[0] + (c * h - a * i) * b[1] + (a * e - c * d) * b[2]) / det], 1.0
         x = None if not det else [
             (A * b[0] + (f * i - c * j) * b[1] + (c * g - f * e) * b[2]) / det,
             (B * b[0] + (a * j - f * h) * b[1] + (f * d - a * g) * b[2]) / det,
@@ -218,7 +239,10 @@ class Task:
     orientation_error: str | None = None
 
     def __post_init__(self):
-        choice(self.name, tuple(dk.TASKS), "task")
+        if not isinstance(self.name, str):
+            raise TypeError(f"name (the task space) must be one of {', '.join(map(repr, dk.TASKS))}; got "
+                            f"{describe(self.name)}")
+        choice(self.name, tuple(dk.TASKS), "name (the task space)")
         if self.name == "pose":
             choice(self.orientation_error, ORIENTATION_ERRORS, "orientation_error")
         else:
@@ -336,6 +360,7 @@ class _Run:
     k0: float
     damping: float
     q: list = field(default_factory=list)  # the configuration of the step under way, for messages
+    R_e: list = field(default_factory=list)  # R_e at every step of a 6-D pose run with angle/axis or quaternion errors
 
     def __post_init__(self):
         reach = self.arm.reach()
@@ -357,9 +382,7 @@ class _Run:
                 ref = xd[task.yaw]
                 x.append(ref + (math.atan2(Tf[4], Tf[0]) - ref + math.pi) % (2 * math.pi) - math.pi)
             e = [a - b for a, b in zip(xd, x, strict=True)]
-            JA = [J[r] for r in task.rows]
-            u = self._command(k, e, feedback)
-            return x, e, JA, u, None
+            return x, e, [J[r] for r in task.rows], self._command(k, e, feedback), None
         R_e = [Tf[0:3], Tf[4:7], Tf[8:11]]
         M = _relative_rotation(R_e, self.R_d[k])
         v = _vex2(M)
@@ -378,6 +401,7 @@ class _Run:
             Tinv = np.linalg.inv(dk.T_euler(np.array(phi)))
             JA = J[:3] + (Tinv @ np.array(J[3:])).tolist()  # J_A = T_A⁻¹(φ_e) J, eq. (3.66)
             return x, e, JA, self._command(k, e, feedback), angle
+        self.R_e.append(R_e)  # φ_e is recorded after the run, from these, in one batched conversion
         if task.orientation_error == "angle_axis":
             e_o, L = _angle_axis(M, v)
         else:
@@ -405,7 +429,7 @@ class _Run:
         if not feedback:
             return list(self.xdot_d[k])
         if self.K_diagonal is not None:
-            return [a + g * b for a, g, b in zip(self.xdot_d[k], self.K_diagonal, e, strict=True)]
+            return list(map(_add_scaled, self.xdot_d[k], self.K_diagonal, e))
         return [a + b for a, b in zip(self.xdot_d[k], _matvec(self.K, e), strict=True)]
 
     def inverse(self, k, G, b, what, remedy=None):
@@ -532,8 +556,14 @@ def _kinematics(arm, fast):
 
 def _setup(arm, ref, q0, scheme, task, K, T, dt, secondary, k0, orientation_error, KD, damping, fast):
     """Check the arguments, prepare the task and sample the reference on the grid: a _Run and q_0."""
+    serial_arm(arm)
+    if not hasattr(ref, "sample"):
+        raise TypeError(f"ref must be a robmod.trajectory.Reference (e.g. traj.segment(...), traj.constant(x)); got "
+                        f"{describe(ref)}")
     choice(scheme, SCHEMES, "scheme")
-    task = Task(task or dk.task_of(arm), orientation_error)
+    if task is not None and not isinstance(task, str):
+        raise TypeError(f"task must be the name of a task space (a str); got {describe(task)}")
+    task = Task(choice(task or dk.task_of(arm), tuple(dk.TASKS), "task"), orientation_error)
     q = arm.check_q(q0, "q0")
     m, n = task.m, arm.n
     if q.ndim != 1:
@@ -693,8 +723,7 @@ def _result(run, Q, QD, X, E, A):
     task, n = run.task, len(Q)
     X = np.array(X)
     if task.name == "pose" and task.orientation_error != "euler_zyz":
-        R_e = run.arm.fkine(np.array(Q))[:, :3, :3]
-        X[:, 3:] = nearest_euler_zyz(R_e, np.array(run.x_d[:n])[:, 3:])
+        X[:, 3:] = nearest_euler_zyz(np.array(run.R_e[:n]), np.array(run.x_d[:n])[:, 3:])
     w = run.secondary.value(np.array(Q)) if run.secondary is not None else None
     angle = np.array(A, dtype=float) if task.name == "pose" else None
     return Result(run.t[:n], np.array(Q), np.array(QD), X, np.array(run.x_d[:n]), np.array(E), run.scheme, task.name,

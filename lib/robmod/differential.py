@@ -17,7 +17,7 @@ import numpy as np
 from numpy.typing import ArrayLike
 
 from . import orientation as ori
-from ._checks import choice, real_array, vectors, warn
+from ._checks import choice, magnitude, number, real_array, serial_arm, vectors, warn
 from .errors import KinematicSingularityWarning, RepresentationSingularityWarning, SingularityError
 from .robots import evaluate
 
@@ -41,11 +41,12 @@ _LABELS = {"euler_zyz": "ZYZ Euler angles", "rpy": "RPY angles"}
 def jacobian_matrix(J, name="J"):
     """``J`` as a finite real float array of shape (..., m, n); refused before any LAPACK call otherwise."""
     arr = real_array(J, name, "a Jacobian: an array of shape (..., m, n)")
-    if arr.ndim < 2 or 0 in arr.shape[-2:]:
-        raise ValueError(f"{name} must be a matrix of shape (..., m, n) with m, n ≥ 1; got shape {arr.shape}")
+    if arr.ndim < 2 or 0 in arr.shape:
+        raise ValueError(f"{name} must be a matrix of shape (..., m, n) with m, n ≥ 1 (and no empty batch); got "
+                         f"shape {arr.shape}")
     if not np.all(np.isfinite(arr)):
         raise ValueError(f"{name} must be finite; it contains inf or nan")
-    return arr
+    return magnitude(arr, name)
 
 
 def conditioning(ratio, what, where="", remedy="use the damped least-squares inverse (scheme='dls', dk.dls) to pass "
@@ -55,7 +56,7 @@ def conditioning(ratio, what, where="", remedy="use the damped least-squares inv
     ``ratio`` is σ_min / max(σ_max, 1) of the matrix inverted (exact, or a lower bound as the CLIK loop computes);
     ``what`` names the inverse ("J⁻¹", "J_A†"), ``where`` the configuration and ``remedy`` the way out.
     """
-    ratio = float(np.min(ratio))
+    ratio = number(ratio, "ratio")
     if not ratio > RANK_TOL:
         raise SingularityError(f"{what} does not exist{where}: the matrix is singular (σ_min/σ_max ≈ {ratio:.2g} "
                                f"≤ {RANK_TOL:g}); {remedy}")
@@ -75,6 +76,8 @@ def task_jacobian(J, task):
 
 def numerical_jacobian(arm, q, h=1e-6):
     """J(q) by central differences of fkine: ∂p_e/∂q_i, and ω from Ṙ Rᵀ = S(ω) — an independent check of J."""
+    serial_arm(arm)
+    h = number(h, "h", positive=True)
     q = arm.check_q(q)
     if q.ndim != 1:
         raise ValueError(f"numerical_jacobian takes one configuration; got q of shape {q.shape}")
@@ -125,6 +128,7 @@ def analytical_jacobian(arm, q, representation="euler_zyz", branch="positive", w
     RepresentationSingularityWarning is issued where |det T| < ``warn_below``; at the singularity itself
     no J_A exists and SingularityError is raised (the geometric Jacobian is still fine there).
     """
+    serial_arm(arm)
     q = arm.check_q(q)
     T = arm.fkine(q)
     with warnings.catch_warnings():
@@ -220,7 +224,7 @@ def inverse(J: ArrayLike) -> np.ndarray:
     """
     J = jacobian_matrix(J)
     if J.shape[-1] != J.shape[-2]:
-        raise ValueError(f"inverse needs a square Jacobian; got shape {J.shape} (use pinv for m < n)")
+        raise ValueError(f"J must be square for its inverse; got shape {J.shape} (use pinv for m < n)")
     U, s, Vt = np.linalg.svd(J)
     conditioning(_relative(s)[..., -1], "J⁻¹")
     return np.swapaxes(Vt, -1, -2) @ (np.swapaxes(U, -1, -2) / s[..., :, None])
@@ -258,7 +262,7 @@ def pinv(J: ArrayLike) -> np.ndarray:
     """
     J = jacobian_matrix(J)
     if J.shape[-2] > J.shape[-1]:
-        raise ValueError(f"pinv needs an m × n Jacobian with m ≤ n; got shape {J.shape}")
+        raise ValueError(f"J must be m × n with m ≤ n for the right pseudo-inverse; got shape {J.shape}")
     U, s, Vt = np.linalg.svd(J, full_matrices=False)
     conditioning(_relative(s)[..., -1], "J†")
     return np.swapaxes(Vt, -1, -2) @ (np.swapaxes(U, -1, -2) / s[..., :, None])
@@ -307,6 +311,8 @@ def singularities(arm, q, tol=1e-6, task=None):
     as on the slides) that vanishes exactly there; a robot without one gets the rank test of its task
     Jacobian (``task``, default :func:`task_of`): ['rank-deficient (rank r < m)'] or [].
     """
+    serial_arm(arm)
+    tol = number(tol, "tol", positive=True)
     q = arm.check_q(q)
     if q.ndim != 1:
         raise ValueError(f"singularities takes one configuration; got q of shape {q.shape}")
@@ -322,4 +328,5 @@ def singularities(arm, q, tol=1e-6, task=None):
 
 def task_of(arm):
     """The robot file's natural task space (``task = ...``), else 'planar_pose' for a planar arm or 'pose'."""
+    serial_arm(arm)
     return arm.task_space

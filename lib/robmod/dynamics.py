@@ -15,6 +15,8 @@ parameters as arguments, so changing a mass or a gear ratio (``model.with_parame
 the direct dynamics (Euler as on the slides, or RK4) and reports kinetic and potential energy.
 """
 
+from __future__ import annotations  # signatures show ArrayLike, not numpy's long Union (Shift-Tab help)
+
 import functools
 import math
 from dataclasses import dataclass, fields as dataclass_fields
@@ -140,7 +142,8 @@ def physical_symbols(arm: SerialArm) -> Physical:
 
     from . import symbolic
 
-    return _read(arm, {"pi": sp.pi, **symbolic.parameter_symbols(serial_arm(arm))}, lambda x: sp.sympify(x, rational=True))
+    names = {"pi": sp.pi, **symbolic.parameter_symbols(serial_arm(arm))}
+    return _read(arm, names, lambda x: sp.sympify(x, rational=True))
 
 
 def dynamic_parameters(phys: Physical) -> np.ndarray:
@@ -198,9 +201,9 @@ def _derive(arm):
     B, U = sp.zeros(n, n), 0
     for i in range(1, n + 1):
         # partial Jacobians of the origin of frame i (link i's first moment enters through π): eq. (7.16)–(7.17)
-        cols = [jacobian_column(arm.links[j].revolute, z[j], o[i], o[j]) for j in range(i)]
-        Jo = sp.Matrix(3, n, lambda r, c: cols[c][r] if c < i else 0)
-        JO = sp.Matrix(3, n, lambda r, c: cols[c][3 + r] if c < i else 0)
+        cols = [jacobian_column(arm.links[j].revolute, z[j], o[i], o[j]) for j in range(i)] + [(0,) * 6] * (n - i)
+        Jo = sp.Matrix(cols).T[:3, :]
+        JO = sp.Matrix(cols).T[3:, :]
         m, h = P[i - 1, 0], P[i - 1, 1:4].T
         Ixx, Ixy, Ixz, Iyy, Iyz, Izz = P[i - 1, 4:10]
         I_o = sp.Matrix([[Ixx, Ixy, Ixz], [Ixy, Iyy, Iyz], [Ixz, Iyz, Izz]])
@@ -209,7 +212,8 @@ def _derive(arm):
         B += m * Jo.T * Jo - Jo.T * Sc * JO + JO.T * Sc * Jo + JO.T * R[i] * I_o * R[i].T * JO
         U += -(g0.T * (m * o[i] + c))[0]
         # rotor i, on link i−1: axial speed z_{i-1}ᵀ ω_{i-1} + k_ri q̇_i, ω_{i-1} from the columns of joints 1 … i−1
-        JO_prev = sp.Matrix(3, n, lambda r, c: cols[c][3 + r] if c < i - 1 else 0)
+        JO_prev = JO.copy()
+        JO_prev[:, i - 1] = sp.zeros(3, 1)
         a = JO_prev.T * z[i - 1]
         a[i - 1] += kr[i - 1]
         B += P[i - 1, 10] * a * a.T
@@ -294,7 +298,14 @@ class Model:
         return self.params
 
     def with_parameters(self, **params: float) -> "Model":
-        """The same model with robot-file parameters changed (e.g. ``ml2=60``, ``kr1=50``): no new derivation."""
+        """The same model with robot-file parameters changed (e.g. ``ml2=60``, ``kr1=50``): no new derivation.
+
+        Raises
+        ------
+        ValueError
+            For a name the robot file does not have, a value that is not a finite number, or data no body has
+            (a negative mass, rotor inertia or friction coefficient).
+        """
         arm = self.arm.with_parameters(**params)
         return Model(arm, self.symbolic, physical(arm))
 
@@ -396,19 +407,70 @@ class Model:
         return _finite(self._coriolis(q, qd), "C(q, q̇)", qd=qd)
 
     def g(self, q: ArrayLike) -> np.ndarray:
-        """Gravity torques g(q) = (∂U/∂q)ᵀ, eq. (7.39): ``(..., n)`` → ``(..., n)``."""
+        """Gravity torques g(q) = (∂U/∂q)ᵀ, eq. (7.39): ``(..., n)`` → ``(..., n)``.
+
+        Parameters
+        ----------
+        q : array_like, shape (..., n)
+            Joint positions [rad, m].
+
+        Returns
+        -------
+        ndarray, shape (..., n)
+            g(q) [N m, N].
+
+        Raises
+        ------
+        ValueError
+            When an input does not have n joint values in its last axis, is not finite and real, or the result
+            overflows (the inputs are too large).
+        """
         (q,) = self._states(q=q)
         return _finite(self._gravity(q), "g(q)", q=q)
 
     @_overflow_checked
     def friction(self, qd: ArrayLike) -> np.ndarray:
-        """F_v q̇ + F_s sgn(q̇): viscous and Coulomb friction at the joints, ``(..., n)`` → ``(..., n)``."""
+        """F_v q̇ + F_s sgn(q̇): viscous and Coulomb friction at the joints, ``(..., n)`` → ``(..., n)``.
+
+        Parameters
+        ----------
+        qd : array_like, shape (..., n)
+            Joint velocities [rad/s, m/s].
+
+        Returns
+        -------
+        ndarray, shape (..., n)
+            The friction torques [N m, N].
+
+        Raises
+        ------
+        ValueError
+            When an input does not have n joint values in its last axis, is not finite and real, or the result
+            overflows (the inputs are too large).
+        """
         (qd,) = self._states(qd=qd)
         return _finite(self._friction(qd), "the friction torque", qd=qd)
 
     @_overflow_checked
     def regressor(self, q: ArrayLike, qd: ArrayLike, qdd: ArrayLike) -> np.ndarray:
-        """Y(q, q̇, q̈) with τ = Y π (friction and contact aside), eq. (7.81): ``(..., n, 11 n)``."""
+        """Y(q, q̇, q̈) with τ = Y π (friction and contact aside), eq. (7.81): ``(..., n, 11 n)``.
+
+        Parameters
+        ----------
+        q, qd, qdd : array_like, shape (..., n)
+            Joint positions, velocities, accelerations.
+
+        Returns
+        -------
+        ndarray, shape (..., n, 11 n)
+            Y, with ``Y @ model.params.ravel()`` = τ without friction.
+
+        Raises
+        ------
+        ValueError
+            When an input does not have n joint values in its last axis, is not finite and real, or the result
+            overflows (the inputs are too large).
+        """
         q, qd, qdd = self._states(q=q, qd=qd, qdd=qdd)
         Y = self._Y(self._angles(q), self._cols(qd), self._cols(qdd), list(self.phys.gear_ratio), self.geometry)
         return _finite(Y, "Y(q, q̇, q̈)", qd=qd, qdd=qdd)
@@ -441,7 +503,26 @@ class Model:
         return _finite(tau, "τ", qd=qd, qdd=qdd, **({} if he is None else {"he": he}))
 
     def contact(self, q: ArrayLike, he: ArrayLike | None) -> np.ndarray | float:
-        """Jᵀ(q) h_e: the joint torques that balance a contact wrench h_e (6,) at the end-effector (0 without)."""
+        """Jᵀ(q) h_e: the joint torques that balance a contact wrench h_e (6,) at the end-effector (0 without).
+
+        Parameters
+        ----------
+        q : array_like, shape (..., n)
+            Joint positions.
+        he : array_like, shape (6,) or (..., 6), or None
+            The wrench [f; μ] [N, N m], base frame.
+
+        Returns
+        -------
+        ndarray, shape (..., n), or 0.0 without he
+            Jᵀ(q) h_e [N m, N].
+
+        Raises
+        ------
+        ValueError
+            When an input does not have n joint values in its last axis, is not finite and real, or the result
+            overflows (the inputs are too large).
+        """
         (q,) = self._states(q=q)
         return self._contact(q, self._he(he, q))
 
@@ -476,12 +557,46 @@ class Model:
 
     @_overflow_checked
     def kinetic_energy(self, q: ArrayLike, qd: ArrayLike) -> np.ndarray:
-        """T = ½ q̇ᵀ B(q) q̇, eq. (7.33): ``(..., n)`` → ``(...)``."""
+        """T = ½ q̇ᵀ B(q) q̇, eq. (7.33): ``(..., n)`` → ``(...)``.
+
+        Parameters
+        ----------
+        q, qd : array_like, shape (..., n)
+            Joint positions and velocities.
+
+        Returns
+        -------
+        ndarray, shape (...)
+            The kinetic energy [J].
+
+        Raises
+        ------
+        ValueError
+            When an input does not have n joint values in its last axis, is not finite and real, or the result
+            overflows (the inputs are too large).
+        """
         q, qd = self._states(q=q, qd=qd)
         return _finite(0.5 * np.einsum("...i,...ij,...j->...", qd, self._inertia(q), qd), "the kinetic energy", qd=qd)
 
     def potential_energy(self, q: ArrayLike) -> np.ndarray:
-        """U(q) = −Σ g₀ᵀ (m_i p_i + R_i m_i ℓ_Ci), eq. (7.36), up to a constant: ``(..., n)`` → ``(...)``."""
+        """U(q) = −Σ g₀ᵀ (m_i p_i + R_i m_i ℓ_Ci), eq. (7.36), up to a constant: ``(..., n)`` → ``(...)``.
+
+        Parameters
+        ----------
+        q : array_like, shape (..., n)
+            Joint positions.
+
+        Returns
+        -------
+        ndarray, shape (...)
+            The potential energy [J].
+
+        Raises
+        ------
+        ValueError
+            When an input does not have n joint values in its last axis, is not finite and real, or the result
+            overflows (the inputs are too large).
+        """
         (q,) = self._states(q=q)
         return _finite(self._U(self._angles(q), list(self.params.ravel()), self.geometry), "U(q)", q=q)
 

@@ -13,6 +13,8 @@ solutions within the robot file's joint limits (a revolute joint may be shifted 
            [ 1.5708, -1.5708]]))
 """
 
+from __future__ import annotations  # signatures show ArrayLike, not numpy's long Union (Shift-Tab help)
+
 from dataclasses import dataclass
 
 import numpy as np

@@ -15,6 +15,7 @@ from typing import Callable
 import numpy as np
 
 from . import differential
+from ._checks import describe, number, numbers, serial_arm
 from .arm import jacobian_column
 
 
@@ -40,21 +41,28 @@ def _fd_gradient(f, q, h=1e-6):
 
 def numeric_gradient(objective, q, h=1e-6):
     """∂w/∂q of ``objective`` by central differences (to check an analytic gradient)."""
-    return _fd_gradient(objective.value, q, h)
+    if not isinstance(objective, Objective):
+        raise TypeError(f"objective must be an Objective (e.g. objectives.manipulability(arm)); got {describe(objective)}")
+    q = numbers(q, "q", "a configuration (..., n)")
+    if q.ndim == 0:
+        raise ValueError("q must be a configuration (..., n); got a 0-d value")
+    return _fd_gradient(objective.value, q, number(h, "h", positive=True))
 
 
 def manipulability(arm, task=None):
     """w(q) = √det(J(q) Jᵀ(q)), eq. (3.56), for the task rows of J; gradient by central differences."""
+    serial_arm(arm)
     task = task or differential.task_of(arm)
 
     def value(q):
         return differential.manipulability(differential.task_jacobian(arm.jacobian(q), task))
 
-    return Objective("manipulability", value, lambda q: _fd_gradient(value, q))
+    return Objective("manipulability", value, lambda q: _fd_gradient(value, arm.check_q(q)))
 
 
 def sines_squared(arm, joints=(2, 3)):
     """The slides' manipulability measure of the three-link arm, w(ϑ2, ϑ3) = ½ (s2² + s3²), with its gradient."""
+    serial_arm(arm)
     idx = [j - arm.first_joint for j in joints]
     if any(not 0 <= i < arm.n for i in idx):
         raise ValueError(f"joints must be numbered {arm.first_joint}…{arm.n + arm.first_joint - 1}; got {joints}")
@@ -74,6 +82,7 @@ def sines_squared(arm, joints=(2, 3)):
 
 def joint_limits(arm):
     """Distance from the mechanical joint limits, w(q) = −1/(2n) Σ ((q_i − q̄_i)/(q_iM − q_im))², eq. (3.58)."""
+    serial_arm(arm)
     lim = arm.qlim
     if np.any(np.isnan(lim)):
         missing = [arm.joint_names[i] for i in np.flatnonzero(np.isnan(lim[:, 0]))]
@@ -109,10 +118,11 @@ def obstacle(arm, center, radius=0.0):
     end-effector: a tool counts as part of the last link). The gradient is exact:
     at the closest point x* = o_i + λ (o_{i+1} − o_i), ∂w/∂q = (x* − c)ᵀ/‖x* − c‖ ((1 − λ) J_{o_i} + λ J_{o_{i+1}}).
     """
-    c = np.asarray(center, dtype=float)
-    dim = c.shape[-1] if c.ndim else 0
-    if dim not in (2, 3):
-        raise ValueError(f"center must be a point [x, y] or [x, y, z]; got {center!r}")
+    serial_arm(arm)
+    c = numbers(center, "center", "a point [x, y] or [x, y, z]")
+    if c.shape not in ((2,), (3,)):
+        raise ValueError(f"center must be a point [x, y] or [x, y, z]; got shape {c.shape}")
+    radius, dim = number(radius, "radius"), c.shape[0]
 
     def value(q):
         return _closest_on_segments(arm.points(q)[..., :dim], c)[0] - radius

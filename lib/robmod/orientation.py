@@ -10,6 +10,8 @@ is not a rotation (or not finite, or not real) is refused with a ValueError; ``a
 check (and the warning) for inner loops that already know R is a float array of rotations.
 """
 
+from __future__ import annotations  # signatures show ArrayLike, not numpy's long Union (Shift-Tab help)
+
 import functools
 
 import numpy as np
@@ -21,7 +23,6 @@ from .errors import RepresentationSingularityWarning
 
 #: |sin ϑ| (ZYZ, angle/axis) or |cos ϑ| (RPY) below which a conversion is at its representation singularity.
 REPRESENTATION_TOL = 1e-14
-SINGULAR_TOL = REPRESENTATION_TOL  # the old name, still read by differential.py: delete once it reads the new one
 #: |‖r‖ − 1| (axis) or |‖Q‖ − 1| (quaternion) beyond which an input is refused as not unit.
 UNIT_TOL = 1e-6
 
@@ -416,8 +417,8 @@ def angle_axis_to_quat(theta: ArrayLike, r: ArrayLike) -> np.ndarray:
     r = _unit(r, 3, "r", "a unit vector (‖r‖ = 1)")
     half = numbers(theta, "theta")[..., None] / 2.0
     batch = broadcast(("theta", half), ("r", r))
-    return np.concatenate([np.broadcast_to(np.cos(half), batch + (1,)), np.broadcast_to(np.sin(half) * r, batch + (3,))],
-                          axis=-1)
+    eta, eps = np.broadcast_to(np.cos(half), batch + (1,)), np.broadcast_to(np.sin(half) * r, batch + (3,))
+    return np.concatenate([eta, eps], axis=-1)
 
 
 def _unit_quat(Q, name="Q"):
@@ -493,20 +494,6 @@ def rot_to_quat(R: ArrayLike, *, assume_valid: bool = False) -> np.ndarray:
     Q = np.take_along_axis(rows, k[..., None, None], axis=-2)[..., 0, :]
     Q = Q / np.linalg.norm(Q, axis=-1, keepdims=True)
     return np.where(Q[..., :1] < 0, -Q, Q)
-
-
-def zyz_unchecked(R, branch="positive"):
-    """The old name of ``rot_to_euler_zyz(R, branch, assume_valid=True)``, still called by clik.py: delete then.
-
-    Returns (angles, singular mask) as it always did.
-    """
-    r13, r23 = R[..., 0, 2], R[..., 1, 2]
-    return rot_to_euler_zyz(R, branch, assume_valid=True), np.hypot(r13, r23) < REPRESENTATION_TOL
-
-
-def quat_unchecked(R):
-    """The old name of ``rot_to_quat(R, assume_valid=True)``, still called by clik.py: delete then."""
-    return rot_to_quat(R, assume_valid=True)
 
 
 def quat_mul(Q1: ArrayLike, Q2: ArrayLike) -> np.ndarray:

@@ -27,6 +27,8 @@ def pinocchio_model(arm, with_dynamics=None):
     """
     import pinocchio as pin
 
+    if with_dynamics is not None and not isinstance(with_dynamics, bool):
+        raise TypeError(f"with_dynamics must be True, False or None (from the robot file); got {with_dynamics!r:.60}")
     with_dynamics = (arm.file_table("dynamics") is not None) if with_dynamics is None else with_dynamics
     phys = dynamics.physical(arm) if with_dynamics else None
     model = pin.Model()

@@ -441,7 +441,7 @@ def dh(robot, q, ax=None, names=None, scale=None):
     T = robot.fkine_all(q)
     drawn = [T[:, :3, 3]]
     for k, link in enumerate(robot.links):
-        drawn.append(_dh_link(ax, T[k], T[k + 1], link, q[k], names[k], names[k + 1], scale))
+        drawn.append(_dh_link(ax, T[k], T[k + 1], link, q[k], names[k + 1], scale))
     for k, name in enumerate(names):
         FrameDrawing(ax, T[k], scale=scale, lw=1.8, shown=(0, 2))
         for j, other in ((0, 2), (2, 0)):  # x_i beside its tip, z_i too, each pushed off the other axis
@@ -453,7 +453,7 @@ def dh(robot, q, ax=None, names=None, scale=None):
     return ax
 
 
-def _dh_link(ax, F0, F1, link, q, prev, name, scale):
+def _dh_link(ax, F0, F1, link, q, name, scale):
     """The four parameters of one link between frames F0 (i-1) and F1 (i); returns the points drawn (k, 3)."""
     o0, x0, z0 = F0[:3, 3], F0[:3, 0], F0[:3, 2]
     o1, x1, z1 = F1[:3, 3], F1[:3, 0], F1[:3, 2]
@@ -686,17 +686,19 @@ def _linear(ys, margin=0.06):
 
 
 def _set_limits(ax, limits, keep=False):
-    """Set y-limits; with ``keep`` only when the data leave them or fill less than a third of them (a live
-    view then redraws its axes now and then, not at every step). True when they changed."""
+    """Set y-limits; with ``keep`` only when the data leave them or fill less than a third of them, and then with
+    room to spare (a decade, or a fifth), so that a live view redraws its axes now and then, not at every step.
+    True when they changed."""
     if limits is None:
         return False
     lo, hi = limits
-    a, b = ax.get_ylim()
     if keep:
+        a, b = ax.get_ylim()
         log = ax.get_yscale() == "log"
         size = (lambda u, v: math.log10(v / u)) if log else (lambda u, v: v - u)
         if a <= lo and hi <= b and size(lo, hi) > size(a, b) / 3:
             return False
+        lo, hi = (lo / 10, hi * 10) if log else (lo - 0.2 * (hi - lo), hi + 0.2 * (hi - lo))
     ax.set_ylim(lo, hi)
     return True
 
@@ -817,8 +819,7 @@ class ClikReport:
                 _line(ax, _xyz(np.atleast_2d(c)), "o", color="tab:red", ms=8, label="obstacle")
             else:
                 ax.add_patch(mpl.patches.Circle(c[:2], r, color="tab:red", alpha=0.45, label="obstacle"))
-        ax.legend(fontsize=7, loc="lower left")
-        ax.set_title("the arm along the path", fontsize=10)
+        ax.legend(fontsize=7, loc="lower left", bbox_to_anchor=(0.0, 1.0), ncols=2, frameon=False)  # clear of the arm
         if not _is_3d(ax):
             ax.grid(True, alpha=0.3)
         self._fit_sticks(res)
@@ -832,7 +833,7 @@ class ClikReport:
         changed = [_set_limits(self.q_ax, _linear([res.q]), keep), _set_limits(self.qdot_ax, _linear([res.qdot]), keep),
                    _set_limits(self.e_ax, (_decades if self.log else _linear)([res.position_error]), keep)]
         for ax in (self.q_ax, self.qdot_ax, self.e_ax, self.o_ax):
-            changed.append(ax.get_xlim() != (res.t[0], res.t[-1]))
+            changed.append(not np.allclose(ax.get_xlim(), (res.t[0], res.t[-1])))
             ax.set_xlim(res.t[0], res.t[-1])
         fourth = self._fourth(res)
         if fourth is not None:
@@ -865,10 +866,10 @@ class ClikReport:
 
     @property
     def artists(self):
-        """The lines that change with the run, the title, and the legend drawn over the sticks."""
+        """The lines that change with the run, and the title."""
         lines = [*self.q_lines, *self.qdot_lines, self.e_line] + ([self.o_line] if self.o_line is not None else [])
         if self.stick_ax is not None:
-            lines += [self.desired, self.actual, *self.stick_lines, self.stick_ax.get_legend()]  # the legend on top
+            lines += [self.desired, self.actual, *self.stick_lines]
         return [*lines, self.title]
 
 

@@ -15,6 +15,7 @@ import ast
 import importlib.resources
 import math
 import operator
+import os
 import re
 import tomllib
 from pathlib import Path
@@ -130,6 +131,8 @@ def names():
 
 def path_of(name):
     """Path of the robot file for ``name`` (a catalogue name, or a path to a ``.toml`` file)."""
+    if isinstance(name, bool) or not isinstance(name, (str, os.PathLike)):
+        raise TypeError(f"name must be a robot's name (see robots.names()) or a path to a .toml file; got {name!r:.60}")
     candidate = Path(name)
     if candidate.suffix == ".toml":
         if not candidate.is_file():

@@ -6,6 +6,8 @@
 array([1., 0.])
 """
 
+from __future__ import annotations  # signatures show ArrayLike, not numpy's long Union (Shift-Tab help)
+
 import numpy as np
 from numpy.typing import ArrayLike
 

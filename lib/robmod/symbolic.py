@@ -18,22 +18,26 @@ from sympy.simplify.fu import TR10i
 
 from .arm import dh_matrix as dh_rows
 from .arm import jacobian_column
+from ._checks import serial_arm
 from .robots import evaluate, symbol_name
 
 def parameter_symbols(arm):
     """Symbols of the robot file's parameters, keyed by the file's names: ``{'a2': a_2, ...}``."""
+    serial_arm(arm)
     params = arm.parameters
     return {name: sp.Symbol(symbol_name(name), real=True) for name in params}
 
 
 def parameter_values(arm):
     """The robot file's parameters as a substitution {symbol: value}, e.g. ``{a_1: 0.5, ...}`` (``expr.subs(...)``)."""
+    serial_arm(arm)
     symbols = parameter_symbols(arm)
     return {symbols[k]: v for k, v in arm.parameters.items()}
 
 
 def joint_symbols(arm):
     """The joint variables ϑ_i (revolute) and d_i (prismatic), numbered as on the slides."""
+    serial_arm(arm)
     syms = []
     for i, link in enumerate(arm.links):
         k = i + arm.first_joint
@@ -69,11 +73,13 @@ def _transform(table_or_matrix, arm):
 
 def base(arm):
     """T_0^b, the base transform of the robot file, as a sympy Matrix (identity when the file has none)."""
+    serial_arm(arm)
     return _transform("base", arm)
 
 
 def tool(arm):
     """T_e^n, the tool transform of the robot file, as a sympy Matrix (identity when the file has none)."""
+    serial_arm(arm)
     return _transform("tool", arm)
 
 
@@ -105,6 +111,7 @@ def dh_matrix(a, alpha, d, theta):
 
 def dh_matrices(arm):
     """[A_1^0(q_1), …, A_n^{n-1}(q_n)] with the parameters as symbols, eq. (2.52) (:func:`robmod.arm.dh_matrix`)."""
+    serial_arm(arm)
     out = []
     for q, link, e in zip(joint_symbols(arm), arm.links, _entries(arm), strict=True):
         theta = e["theta"] + q if link.revolute else e["theta"]
@@ -120,6 +127,7 @@ def simplify(M):
 
 def frames(arm, base=True):
     """[T_0, T_1^0, …, T_n^0]: every frame in the base frame (with T_0^b when ``base``), simplified step by step."""
+    serial_arm(arm)
     T = _transform("base", arm) if base else sp.eye(4)
     out = [T]
     for A in dh_matrices(arm):
@@ -130,6 +138,7 @@ def frames(arm, base=True):
 
 def fkine(arm, base=True, tool=True):
     """T_e^b(q) = T_0^b A_1^0 … A_n^{n-1} T_e^n, eq. (2.50), simplified; ``base``/``tool`` may be left out."""
+    serial_arm(arm)
     T = frames(arm, base)[-1]
     return simplify(T * _transform("tool", arm)) if tool else T
 
@@ -142,6 +151,7 @@ def _columns(arm, frames, p_e):
 
 def jacobian(arm):
     """Geometric Jacobian J(q) in sympy, eq. (3.30): [z_{i-1} × (p_e − p_{i-1}); z_{i-1}] or [z_{i-1}; 0]."""
+    serial_arm(arm)
     T = frames(arm)
     p_e = simplify(T[-1] * _transform("tool", arm))[:3, 3]
     return simplify(sp.Matrix.hstack(*_columns(arm, T[:-1], p_e)))
@@ -158,6 +168,7 @@ class CompiledKinematics:
     """
 
     def __init__(self, arm):
+        serial_arm(arm)
         q = sp.symbols(f"q0:{arm.n}", real=True)
         lines = []
 
@@ -269,6 +280,7 @@ def show(name, expr, names=None):
 
 def numeric(expr, arm, q):
     """Value of a symbolic expression at configuration ``q`` with the arm's parameter values (for checks)."""
+    serial_arm(arm)
     q = arm.check_q(q)
     values = parameter_values(arm)
     values.update(dict(zip(joint_symbols(arm), q.tolist(), strict=True)))

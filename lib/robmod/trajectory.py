@@ -12,6 +12,8 @@ evaluates the whole time grid at once::
            [ 0.8, -0.2]])
 """
 
+from __future__ import annotations  # signatures show ArrayLike, not numpy's long Union (Shift-Tab help)
+
 from dataclasses import dataclass
 from typing import Callable
 

@@ -26,7 +26,7 @@ def homogeneous(R=None, p=None):
 
 
 def check(A, name="A"):
-    """``A`` as a finite float ``(..., 4, 4)`` homogeneous transformation; ValueError naming ``name`` if it is not one."""
+    """``A`` as a finite float ``(..., 4, 4)`` homogeneous transformation; a ValueError naming ``name`` if not."""
     A = matrices(A, (4, 4), name)
     bottom = A[..., 3, :]
     if np.any(np.abs(bottom - [0.0, 0.0, 0.0, 1.0]) > 1e-9):
