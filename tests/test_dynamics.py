@@ -140,7 +140,7 @@ def write(tmp_path, dyn):
     ("[dynamics]\n[[dynamics.links]]\nmass = 1\ncom = [0, 0, 0]\ninertia = [[1, 0, 0], [0, -1, 0], [0, 0, 1]]\n",
      "positive semi-definite"),
     ("[dynamics]\n[[dynamics.links]]\nmass = -1\ncom = [0, 0, 0]\ninertia = [[1, 0, 0], [0, 1, 0], [0, 0, 1]]\n",
-     "mass must not be negative"),
+     "dynamics link 1: mass = -1 must not be negative; got -1"),
     ("[dynamics]\n[[dynamics.links]]\ncom = [0, 0, 0]\ninertia = [[1, 0, 0], [0, 1, 0], [0, 0, 1]]\n",
      "dynamics link 1: missing field 'mass'"),
     ("[dynamics]\n", r"one \[\[dynamics.links\]\] per joint \(1\); got 0"),
@@ -191,10 +191,10 @@ def two_link_with(tmp_path, old, new):
 
 @pytest.mark.parametrize("old, new, message", [
     ("ml1 = 50.0", "ml1 = nan", "parameter 'ml1': must be a finite number; got nan"),
-    ("Im1 = 0.01", "Im1 = -1", "dynamics link 1: rotor_inertia must not be negative; got -1"),
-    ("Fv2 = 0.0", "Fv2 = -1.0", "dynamics link 2: viscous must not be negative; got -1"),
-    ("mm1 = 5.0", "mm1 = -5.0", "dynamics link 1: motor_mass must not be negative"),
-    ('viscous = "Fv1"', 'viscous = "Fv1"\ncoulomb = -2', "dynamics link 1: coulomb must not be negative"),
+    ("Im1 = 0.01", "Im1 = -1", "dynamics link 1: rotor_inertia = 'Im1' must not be negative; got -1"),
+    ("Fv2 = 0.0", "Fv2 = -1.0", "dynamics link 2: viscous = 'Fv2' must not be negative; got -1"),
+    ("mm1 = 5.0", "mm1 = -5.0", "dynamics link 1: motor_mass = 'mm1' must not be negative"),
+    ('viscous = "Fv1"', 'viscous = "Fv1"\ncoulomb = -2', "dynamics link 1: coulomb = -2 must not be negative"),
     ('mass = "ml1"', 'mass = "ml1 * 1e200 * 1e200"', "dynamics link 1, mass: .* does not give a finite number"),
     ('com = ["l1 - a1", 0, 0]', 'com = ["l1 - a1", 0]', r"dynamics link 1, com must have shape \(3,\)"),
 ])
@@ -208,9 +208,9 @@ def test_dynamics_overrides_are_refused_too():
     model = MODELS["two_link_planar"]
     with pytest.raises(ValueError, match="parameter 'ml1' must be finite; got nan"):
         model.with_parameters(ml1=np.nan)
-    with pytest.raises(ValueError, match="rotor_inertia must not be negative"):
+    with pytest.raises(ValueError, match="rotor_inertia = 'Im1' must not be negative"):
         model.with_parameters(Im1=-1.0)
-    with pytest.raises(ValueError, match="viscous must not be negative"):
+    with pytest.raises(ValueError, match="viscous = 'Fv1' must not be negative"):
         model.with_parameters(Fv1=-1.0)
 
 

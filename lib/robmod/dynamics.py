@@ -102,9 +102,9 @@ def _read(arm, names, convert):
     return Physical(**{k: np.array(v, dtype=dtype) for k, v in out.items()}, gravity=gravity.astype(dtype))
 
 
-def _check_physical(phys, file):
+def _check_physical(phys, file, links):
     """Refuse data that no body has: a non-symmetric or indefinite inertia, a negative mass, rotor inertia or
-    friction coefficient (B indefinite, energy created)."""
+    friction coefficient (B indefinite, energy created). ``links`` are the file's rows, quoted in the messages."""
     for i in range(len(phys.mass)):
         where = f"{file}: dynamics link {i + 1}"
         inertia = phys.inertia[i]
@@ -117,8 +117,7 @@ def _check_physical(phys, file):
         for key in _NOT_NEGATIVE:
             v = getattr(phys, key)[i]
             if v < 0:
-                what = "the mass" if key == "mass" else key
-                raise ValueError(f"{where}: {what} must not be negative; got {v:g}")
+                raise ValueError(f"{where}: {key} = {links[i].get(key, 0)!r} must not be negative; got {v:g}")
 
 
 def physical(arm: SerialArm) -> Physical:
@@ -132,7 +131,8 @@ def physical(arm: SerialArm) -> Physical:
         rotor inertia or friction coefficient.
     """
     phys = _read(arm, {"pi": math.pi, **serial_arm(arm).parameters}, float)
-    _check_physical(phys, _dynamics_table(arm)[1])
+    table, file = _dynamics_table(arm)
+    _check_physical(phys, file, table["links"])
     return phys
 
 

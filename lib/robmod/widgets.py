@@ -91,7 +91,6 @@ class _LiveFigure:
         self.canvas.header_visible = False
         self.canvas.footer_visible = False
         self.canvas.resizable = False
-        self.canvas.toolbar_position = "right"
         self.moving, self.background = [], None
         self.canvas.mpl_connect("draw_event", self._kept)
 
