@@ -137,8 +137,8 @@ def clik_rows(pin):
     for name, (kin, quat) in others6.items():
         assert np.allclose(quaternion_loop(kin, quat, p_d, Q_d, q6, 10.0 * np.eye(6)), final6, atol=1e-9), name
         yield (f"CLIK 6-DOF quaternion set-point, 4000 steps / {name}",
-               *side_by_side(run6, lambda kin=kin, quat=quat: quaternion_loop(kin, quat, p_d, Q_d, q6, 10.0 * np.eye(6)),
-                             3))
+               *side_by_side(run6, lambda kin=kin, quat=quat: quaternion_loop(kin, quat, p_d, Q_d, q6,
+                                                                              10.0 * np.eye(6)), 3))
 
 
 def rows(pin):

@@ -373,6 +373,7 @@ CASES = {
     "symbolic.joint_symbols": F(arm=ARM2, examples=3),
     "symbolic.base": F(arm=ARM2, examples=3),
     "symbolic.tool": F(arm=ARM2, examples=3),
+    "symbolic.expression": F(x=0.3, name="x", examples=3),
     "symbolic.rotx": F(a=0.3, examples=3),
     "symbolic.roty": F(a=0.3, examples=3),
     "symbolic.rotz": F(a=0.3, examples=3),

@@ -38,7 +38,7 @@ from numpy.typing import ArrayLike
 
 from . import differential as dk
 from . import orientation as ori
-from ._checks import choice, describe, real_array, serial_arm, vectors
+from ._checks import broadcast, choice, describe, real_array, serial_arm, vectors
 from .errors import ConvergenceWarning, DivergenceError, SingularityError
 
 SCHEMES = ("open_loop", "inverse", "pseudo_inverse", "transpose", "second_order", "dls")
@@ -151,6 +151,7 @@ def _pair(R_e, R_d):
 def nearest_euler_zyz(R, phi_ref):
     """The ZYZ angles of R (either branch, any 2π shift) nearest to ``phi_ref``: a continuous φ_e(t); batched."""
     R, phi_ref = ori.rotations(R, "R"), vectors(phi_ref, 3, "phi_ref")
+    broadcast(("R", R), ("phi_ref", phi_ref[..., None]), core=2)
     cands = np.stack([ori.rot_to_euler_zyz(R, b, assume_valid=True) for b in ("positive", "negative")])
     cands = phi_ref + ori.wrap(cands - phi_ref)
     pick = np.argmin(np.abs(cands - phi_ref).sum(axis=-1), axis=0)

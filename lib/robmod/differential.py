@@ -57,6 +57,8 @@ def conditioning(ratio, what, where="", remedy="use the damped least-squares inv
     ``what`` names the inverse ("J⁻¹", "J_A†"), ``where`` the configuration and ``remedy`` the way out.
     """
     ratio = number(ratio, "ratio")
+    if ratio < 0:
+        raise ValueError(f"ratio must be σ_min / max(σ_max, 1) ≥ 0; got {ratio:g}")
     if not ratio > RANK_TOL:
         raise SingularityError(f"{what} does not exist{where}: the matrix is singular (σ_min/σ_max ≈ {ratio:.2g} "
                                f"≤ {RANK_TOL:g}); {remedy}")

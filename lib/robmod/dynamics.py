@@ -19,7 +19,7 @@ from __future__ import annotations  # signatures show ArrayLike, not numpy's lon
 
 import functools
 import math
-from dataclasses import dataclass, fields as dataclass_fields
+from dataclasses import dataclass
 
 import numpy as np
 from numpy.typing import ArrayLike
@@ -286,16 +286,6 @@ class Model:
         self._g = _numeric(d.g, [d.q, list(d.P), G], vector=True)
         self._U = _numeric(d.U, [d.q, list(d.P), G])
         self._Y = _numeric(d.Y, [d.q, d.qd, d.qdd, d.kr, G])
-
-    @property
-    def sym(self):
-        """The old name of :attr:`symbolic`, as a dict (notebook 08 still reads it): delete when it switches."""
-        return {f.name: getattr(self.symbolic, f.name) for f in dataclass_fields(self.symbolic)}
-
-    @property
-    def pi(self):
-        """The old name of :attr:`params` (notebook 08 still reads it): delete when it switches."""
-        return self.params
 
     def with_parameters(self, **params: float) -> "Model":
         """The same model with robot-file parameters changed (e.g. ``ml2=60``, ``kr1=50``): no new derivation.

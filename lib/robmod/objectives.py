@@ -42,7 +42,8 @@ def _fd_gradient(f, q, h=1e-6):
 def numeric_gradient(objective, q, h=1e-6):
     """∂w/∂q of ``objective`` by central differences (to check an analytic gradient)."""
     if not isinstance(objective, Objective):
-        raise TypeError(f"objective must be an Objective (e.g. objectives.manipulability(arm)); got {describe(objective)}")
+        raise TypeError(f"objective must be an Objective (e.g. objectives.manipulability(arm)); got "
+                        f"{describe(objective)}")
     q = numbers(q, "q", "a configuration (..., n)")
     if q.ndim == 0:
         raise ValueError("q must be a configuration (..., n); got a 0-d value")
@@ -55,6 +56,9 @@ def manipulability(arm, task=None):
     task = task or differential.task_of(arm)
 
     def value(q):
+        q = arm.check_q(q)
+        if q.size == 0:  # an empty batch of configurations: an empty batch of values
+            return np.zeros(q.shape[:-1])
         return differential.manipulability(differential.task_jacobian(arm.jacobian(q), task))
 
     return Objective("manipulability", value, lambda q: _fd_gradient(value, arm.check_q(q)))

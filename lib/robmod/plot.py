@@ -985,7 +985,7 @@ def animate(robot, q, t=None, frames=24, path=None, obstacle=None, events=(), in
             ax.add_patch(mpl.patches.Circle(c[:2], r, color="tab:red", alpha=0.4))
         else:
             ax.scatter(*c, s=80, color="tab:red")
-    tips = robot.fkine(q[idx])[:, :3, 3]
+    tips = robot.fkine(q)[:, :3, 3]  # the traced path from every sample, not chords between the frames
     trace = _line(ax, tips[:1], "-", color="tab:orange", lw=1)
     drawing = ArmDrawing(robot, ax, q[idx[0]], frames=False, lw=3)
     seen = [robot.skeleton(q[idx]).reshape(-1, 3)] + ([path3] if path is not None else [])
@@ -996,7 +996,7 @@ def animate(robot, q, t=None, frames=24, path=None, obstacle=None, events=(), in
 
     def draw(k):
         drawing.update(q[idx[k]])
-        _move(trace, tips[: k + 1])
+        _move(trace, tips[: idx[k] + 1])
         if reference is not None:
             _move(reference, path3[idx[k : k + 1]])
         event = marked.get(int(idx[k]))

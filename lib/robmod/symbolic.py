@@ -18,7 +18,7 @@ from sympy.simplify.fu import TR10i
 
 from .arm import dh_matrix as dh_rows
 from .arm import jacobian_column
-from ._checks import serial_arm
+from ._checks import describe, serial_arm
 from .robots import evaluate, symbol_name
 
 def parameter_symbols(arm):
@@ -83,29 +83,59 @@ def tool(arm):
     return _transform("tool", arm)
 
 
+def expression(x, name, shape=None):
+    """``x`` as a sympy expression (``shape=None``) or a sympy Matrix of ``shape``; TypeError/ValueError naming
+    ``name`` for what sympy cannot read (None, booleans, complex numbers, dicts, ragged nesting)."""
+    if x is None or isinstance(x, (bool, np.bool_, complex, dict, set, bytes)) or np.iscomplexobj(x):
+        raise TypeError(f"{name} must be a sympy expression or a real number{'' if shape is None else ' matrix'}; "
+                        f"got {describe(x)}")
+    try:
+        out = sp.Matrix(x) if shape is not None else sp.sympify(x)
+    except (sp.SympifyError, TypeError, ValueError, AttributeError) as exc:
+        raise TypeError(f"{name} must be a sympy expression or a real number{'' if shape is None else ' matrix'}; "
+                        f"got {describe(x)} ({type(exc).__name__})") from None
+    if shape is None and isinstance(out, sp.MatrixBase):
+        raise ValueError(f"{name} must be one expression (a scalar); got a matrix of shape {out.shape}")
+    if shape is not None and any(want is not None and want != got for want, got in zip(shape, out.shape, strict=True)):
+        raise ValueError(f"{name} must be a matrix of shape {shape}; got shape {out.shape}")
+    if shape is not None and 0 in out.shape:
+        raise ValueError(f"{name} must not be empty; got shape {out.shape}")
+    return out
+
+
+def _flag(value, name):
+    if not isinstance(value, bool):
+        raise TypeError(f"{name} must be True or False; got {describe(value)}")
+    return value
+
+
 def rotx(a):
     """R_x(a) in sympy, eq. (2.8)."""
+    a = expression(a, "a")
     return sp.Matrix([[1, 0, 0], [0, sp.cos(a), -sp.sin(a)], [0, sp.sin(a), sp.cos(a)]])
 
 
 def roty(a):
     """R_y(a) in sympy, eq. (2.7)."""
+    a = expression(a, "a")
     return sp.Matrix([[sp.cos(a), 0, sp.sin(a)], [0, 1, 0], [-sp.sin(a), 0, sp.cos(a)]])
 
 
 def rotz(a):
     """R_z(a) in sympy, eq. (2.6)."""
+    a = expression(a, "a")
     return sp.Matrix([[sp.cos(a), -sp.sin(a), 0], [sp.sin(a), sp.cos(a), 0], [0, 0, 1]])
 
 
 def skew(w):
     """S(ω) in sympy, eq. (3.9): S(ω) p = ω × p."""
-    w = sp.Matrix(w)
+    w = expression(w, "w", (3, 1))
     return sp.Matrix([[0, -w[2], w[1]], [w[2], 0, -w[0]], [-w[1], w[0], 0]])
 
 
 def dh_matrix(a, alpha, d, theta):
     """A_i^{i-1} = Rot_z(ϑ) Trans_z(d) Trans_x(a) Rot_x(α), eq. (2.52), in sympy (:func:`robmod.arm.dh_matrix`)."""
+    a, alpha, d, theta = (expression(x, n) for x, n in ((a, "a"), (alpha, "alpha"), (d, "d"), (theta, "theta")))
     return sp.Matrix(dh_rows(a, d, sp.cos(theta), sp.sin(theta), sp.cos(alpha), sp.sin(alpha)))
 
 
@@ -122,11 +152,13 @@ def dh_matrices(arm):
 
 def simplify(M):
     """Entry-wise trigonometric simplification (sums of joint angles collected: c_1 c_2 − s_1 s_2 → c_12)."""
+    M = expression(M, "M", (None, None))
     return M.applyfunc(lambda x: sp.factor_terms(TR10i(sp.expand(x))))
 
 
 def frames(arm, base=True):
     """[T_0, T_1^0, …, T_n^0]: every frame in the base frame (with T_0^b when ``base``), simplified step by step."""
+    _flag(base, "base")
     serial_arm(arm)
     T = _transform("base", arm) if base else sp.eye(4)
     out = [T]
@@ -138,6 +170,7 @@ def frames(arm, base=True):
 
 def fkine(arm, base=True, tool=True):
     """T_e^b(q) = T_0^b A_1^0 … A_n^{n-1} T_e^n, eq. (2.50), simplified; ``base``/``tool`` may be left out."""
+    _flag(base, "base"), _flag(tool, "tool")
     serial_arm(arm)
     T = frames(arm, base)[-1]
     return simplify(T * _transform("tool", arm)) if tool else T
@@ -226,6 +259,7 @@ def _short(angle, joints):
 
 def compact(expr, arm=None):
     """The slides' shorthand: cos(ϑ1 + ϑ2) → c_12, sin(ϑ3) → s_3 (for every ϑ_i symbol in ``expr``)."""
+    expr = expression(expr, "expr") if not isinstance(expr, sp.MatrixBase) else expr
     expr = sp.sympify(expr)
     joints = {s: s.name.split("_", 1)[1] for s in expr.free_symbols if s.name.startswith("theta_")}
 
@@ -243,6 +277,7 @@ _SHORT = re.compile(r"^([cs])_(\d+|\d+(?:,\d+)+)$")
 
 def from_compact(expr):
     """Inverse of :func:`compact`: c_12 → cos(ϑ1 + ϑ2), s_3 → sin(ϑ3), so a slide's matrix can be typed as printed."""
+    expr = expression(expr, "expr") if not isinstance(expr, sp.MatrixBase) else expr
     expr = sp.sympify(expr)
     subs = {}
     for s in expr.free_symbols:
@@ -256,6 +291,9 @@ def from_compact(expr):
 
 def equal(A, B):
     """True when A and B agree identically (shorthand c_12, s_3 allowed in either), e.g. a derived T and a slide's."""
+    A, B = expression(A, "A", (None, None)), expression(B, "B", (None, None))
+    if A.shape != B.shape:
+        raise ValueError(f"A and B must have the same shape; got {A.shape} and {B.shape}")
     diff = sp.Matrix(from_compact(sp.Matrix(A) - sp.Matrix(B)))
     for x in diff:
         x = sp.expand(sp.expand_trig(x))
@@ -266,6 +304,7 @@ def equal(A, B):
 
 def latex(expr):
     """LaTeX of ``expr`` in the slides' shorthand (c_12, s_3, ϑ_i), ready for ``display(Math(...))``."""
+    expr = expression(expr, "expr") if not isinstance(expr, sp.MatrixBase) else expr
     expr = compact(expr)
     names = {s: r"\vartheta_{%s}" % s.name.split("_", 1)[1] for s in expr.free_symbols if s.name.startswith("theta_")}
     return sp.latex(expr, symbol_names=names)
@@ -273,6 +312,9 @@ def latex(expr):
 
 def show(name, expr, names=None):
     """Display ``name = expr`` as LaTeX in the slides' shorthand (in a notebook); ``names`` renames symbols first."""
+    if not isinstance(name, str):
+        raise TypeError(f"name must be the LaTeX of the left-hand side (a str); got {describe(name)}")
+    expr = expression(expr, "expr") if not isinstance(expr, sp.MatrixBase) else expr
     from IPython.display import Math, display
 
     display(Math(name + " = " + latex(sp.sympify(expr).xreplace(names or {}))))
@@ -280,6 +322,7 @@ def show(name, expr, names=None):
 
 def numeric(expr, arm, q):
     """Value of a symbolic expression at configuration ``q`` with the arm's parameter values (for checks)."""
+    expr = expression(expr, "expr") if not isinstance(expr, sp.MatrixBase) else expr
     serial_arm(arm)
     q = arm.check_q(q)
     values = parameter_values(arm)
@@ -288,6 +331,6 @@ def numeric(expr, arm, q):
     return np.asarray(f(), dtype=float)
 
 
-__all__ = ["base", "CompiledKinematics", "compact", "dh_matrices", "dh_matrix", "equal", "fkine", "frames",
-           "from_compact", "jacobian", "joint_symbols", "latex", "numeric", "parameter_symbols", "parameter_values",
-           "rotx", "roty", "rotz", "show", "simplify", "skew", "tool"]
+__all__ = ["base", "CompiledKinematics", "compact", "dh_matrices", "dh_matrix", "equal", "expression", "fkine",
+           "frames", "from_compact", "jacobian", "joint_symbols", "latex", "numeric", "parameter_symbols",
+           "parameter_values", "rotx", "roty", "rotz", "show", "simplify", "skew", "tool"]
