@@ -317,7 +317,7 @@ def test_the_derivation_and_the_parameters_are_public():
                                                                           "C", "g", "U", "Y"}
     assert model.symbolic.B.shape == (2, 2) and model.params.shape == (2, 11)
     assert np.array_equal(model.params, dynamics.dynamic_parameters(model.phys))
-    assert model.sym["B"] is model.symbolic.B and model.pi is model.params  # the old names, until notebook 08 switches
+    assert not hasattr(model, "sym") and not hasattr(model, "pi")  # the old names are gone (notebook 08 switched)
 
 
 def test_the_partial_jacobians_come_from_the_one_column_rule(monkeypatch):
