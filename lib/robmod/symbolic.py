@@ -51,21 +51,22 @@ def joint_symbols(arm):
 
 def _entries(arm):
     """Symbolic a, α, d, ϑ of every link, from the robot file when there is one, else from the numbers."""
-    if arm.spec is None:
+    rows = arm.file_table("links")
+    if rows is None:
         return [{f: sp.nsimplify(getattr(link, f), [sp.pi]) for f in ("a", "alpha", "d", "theta")}
                 for link in arm.links]
     names = {"pi": sp.pi, **parameter_symbols(arm)}
     return [{f: sp.sympify(evaluate(row.get(f, 0), names), rational=True) for f in ("a", "alpha", "d", "theta")}
-            for row in arm.spec["links"]]
+            for row in rows]
 
 
 def _transform(table_or_matrix, arm):
     """The ``base`` or ``tool`` transform as a sympy Matrix (from the file's expressions where it has them)."""
-    if arm.spec is None or table_or_matrix not in arm.spec:
+    table = arm.file_table(table_or_matrix)
+    if table is None:
         matrix = getattr(arm, table_or_matrix)
         return sp.Matrix(np.vectorize(lambda x: sp.nsimplify(x, [sp.pi]))(matrix).tolist())
     names = {"pi": sp.pi, **parameter_symbols(arm)}
-    table = arm.spec[table_or_matrix]
     R = [[sp.sympify(evaluate(x, names), rational=True) for x in row] for row in table.get("R", np.eye(3).tolist())]
     p = [sp.sympify(evaluate(x, names), rational=True) for x in table.get("p", [0, 0, 0])]
     return sp.Matrix([R[0] + [p[0]], R[1] + [p[1]], R[2] + [p[2]], [0, 0, 0, 1]])
