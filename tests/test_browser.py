@@ -5,13 +5,11 @@ Skipped, with the reason, where Chromium (Debian's ``chromium``) or Playwright i
 """
 
 import shutil
-import socket
-import subprocess
-import sys
 import time
 from pathlib import Path
 
 import pytest
+from fixtures.lab import serve
 
 ROOT = Path(__file__).resolve().parents[1]
 CHROMIUM = shutil.which("chromium")
@@ -23,12 +21,6 @@ FLAGS = ["--no-sandbox", "--disable-gpu", "--disable-quic", "--no-first-run", "-
          "--disable-component-update", "--disable-sync"]
 
 
-def free_port():
-    with socket.socket() as s:
-        s.bind(("127.0.0.1", 0))
-        return s.getsockname()[1]
-
-
 @pytest.fixture
 def lab(tmp_path):
     """JupyterLab serving a copy of chapter 00 (the repository's file is not touched), on loopback only."""
@@ -36,23 +28,9 @@ def lab(tmp_path):
     settings = tmp_path / "settings" / "@jupyterlab" / "notebook-extension"
     settings.mkdir(parents=True)
     (settings / "tracker.jupyterlab-settings").write_text('{"windowingMode": "none"}')  # render every cell
-    port, token = free_port(), "robmod-browser-test"
-    server = subprocess.Popen([sys.executable, "-m", "jupyter", "lab", "--no-browser", "--allow-root", "--ip=127.0.0.1",
-                               f"--port={port}", f"--ServerApp.token={token}", f"--ServerApp.root_dir={tmp_path}",
-                               f"--LabApp.user_settings_dir={tmp_path / 'settings'}",
-                               f"--LabApp.workspaces_dir={tmp_path / 'workspaces'}"],
-                              stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
-    try:
-        for _ in range(120):
-            try:
-                socket.create_connection(("127.0.0.1", port), 1).close()
-                break
-            except OSError:
-                time.sleep(0.5)
-        yield f"http://127.0.0.1:{port}/lab/tree/00_introduction.ipynb?token={token}"
-    finally:
-        server.terminate()
-        server.wait(20)
+    token = "robmod-browser-test"
+    with serve(tmp_path, token) as base:
+        yield f"{base}/lab/tree/00_introduction.ipynb?token={token}"
 
 
 def test_a_slider_moves_the_arm_and_updates_the_pose(lab, tmp_path):

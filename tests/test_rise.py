@@ -8,14 +8,12 @@ jupyterlab-rise is missing; ``.ci/run`` installs all three.
 
 import contextlib
 import shutil
-import socket
-import subprocess
-import sys
 import time
 from pathlib import Path
 from urllib.parse import urlparse
 
 import pytest
+from fixtures import lab
 
 ROOT = Path(__file__).resolve().parents[1]
 CHROMIUM = shutil.which("chromium")
@@ -29,34 +27,14 @@ FLAGS = ["--no-sandbox", "--disable-gpu", "--disable-quic", "--no-first-run", "-
 CHAPTER = "00_introduction.ipynb"
 
 
-def free_port():
-    with socket.socket() as s:
-        s.bind(("127.0.0.1", 0))
-        return s.getsockname()[1]
-
-
 @contextlib.contextmanager
 def serve(tmp_path):
     """JupyterLab serving a copy of chapter 00 (the repository's file is not touched), on loopback only; gives the URL
     of the chapter in RISE mode (jupyterlab-rise serves it under /rise/<path>)."""
     shutil.copy(ROOT / "notebooks" / CHAPTER, tmp_path)
-    port, token = free_port(), "robmod-rise-test"
-    server = subprocess.Popen([sys.executable, "-m", "jupyter", "lab", "--no-browser", "--allow-root", "--ip=127.0.0.1",
-                               f"--port={port}", f"--ServerApp.token={token}", f"--ServerApp.root_dir={tmp_path}",
-                               f"--LabApp.user_settings_dir={tmp_path / 'settings'}",
-                               f"--LabApp.workspaces_dir={tmp_path / 'workspaces'}"],
-                              stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
-    try:
-        for _ in range(120):
-            try:
-                socket.create_connection(("127.0.0.1", port), 1).close()
-                break
-            except OSError:
-                time.sleep(0.5)
-        yield f"http://127.0.0.1:{port}/rise/{CHAPTER}?token={token}"
-    finally:
-        server.terminate()
-        server.wait(20)
+    token = "robmod-rise-test"
+    with lab.serve(tmp_path, token) as base:
+        yield f"{base}/rise/{CHAPTER}?token={token}"
 
 
 def present(page):
