@@ -191,7 +191,7 @@ def notebook_rows():
 def show(label, ours, peer):
     unit = lambda s: f"{s * 1e6:10.1f} µs" if s < 1e-3 else (f"{s * 1e3:10.1f} ms" if s < 1 else f"{s:10.2f} s ")  # noqa: E731
     ratio = f"{peer / ours:10.2f}×" if peer else "          –"
-    print(f"{label:62s} {unit(ours)}  {unit(peer) if peer else '            –'}  {ratio}")
+    print(f"{label:68s} {unit(ours)}  {unit(peer) if peer else '            –'}  {ratio}")
 
 
 def main():
@@ -202,7 +202,7 @@ def main():
         print("pinocchio is not installed (pip install -r requirements-crosscheck.txt): its rows are skipped; "
               "the CLIK runs are compared with the plain numpy DH loop only\n")
     peer = f"pinocchio {pin.__version__}" if pin else "none"
-    print(f"{'':62s} {'robmod':>13s}  {'peer':>13s}  {'peer/robmod':>11s}   (Pinocchio: {peer})")
+    print(f"{'':68s} {'robmod':>13s}  {'peer':>13s}  {'peer/robmod':>11s}   (Pinocchio: {peer})")
     for row in rows(pin):
         show(*row)
     if "--quick" not in sys.argv:

@@ -5,6 +5,9 @@ import sys
 
 import numpy as np
 import pytest
+from hypothesis import example, given
+from hypothesis import strategies as st
+from strategies import configurations
 
 from robmod import clik, ik, objectives, robots
 from robmod import orientation as ori
@@ -414,3 +417,134 @@ def test_a_run_leaves_the_garbage_collector_as_it_found_it():
         clik.simulate(THREE, ref, Q0, "inverse", "planar_pose", np.diag([500, 500, 100]), T=0.05)
         assert gc.isenabled() is enabled
     gc.enable()
+
+
+# --- the generated loop's LU solve (clik._lu_lines, accepted by clik._accepted) -----------------------------------
+
+TOL = clik.dk.NEAR_SINGULAR_TOL
+ARMS_6 = {name: robots.load(name) for name in ("anthropomorphic_spherical_wrist", "puma560", "stanford")}
+ARM6, Q6 = ARMS_6["anthropomorphic_spherical_wrist"], np.array([0.2, 0.5, -0.3, 0.4, 0.8, 0.1])
+
+
+def lu_solver(codes, order):
+    """The LU code the generated loop inlines, as f(A, b) → (x, Σ l², accepted): entries of ``codes`` that are
+    numbers stay constants of the code (as J's structural 0 and 1 do), the others are read from A."""
+    def entry(i, j):
+        try:
+            return repr(float(codes[i][j]))
+        except ValueError:
+            return f"A[{i}][{j}]"
+    n = len(codes)
+    lines = clik._lu_lines([[entry(i, j) for j in range(n)] for i in range(n)], [f"b[{i}]" for i in range(n)], order)
+    source = "\n".join(["def solve(A, b, tol2):", *("    " + line for line in lines),
+                        f"    return [{', '.join(f'qd{i}' for i in range(n))}], L2, {clik._accepted(n)}"])
+    namespace = {}
+    exec(compile(source, "<lu>", "exec"), namespace)
+    return lambda A, b: namespace["solve"](np.asarray(A).tolist(), np.asarray(b).tolist(), TOL**2)
+
+
+def check_lu(A, b, order, codes=None):
+    """An accepted LU solve is as accurate as numpy's and A is not near-singular; (accepted, Σ l²). ``codes``: J's
+    code, whose constants the LU code keeps (default: every entry read from A)."""
+    ratio = clik._ratio(A.tolist())
+    try:
+        x, L2, accepted = lu_solver([["A"] * len(A)] * len(A) if codes is None else codes, order)(A, b)
+    except ZeroDivisionError:  # an exactly zero pivot: the loop hands the step to numpy, which says singular
+        return False, np.inf
+    if accepted:
+        assert ratio >= TOL
+        x_np = np.linalg.solve(A, b)
+        assert np.linalg.norm(x - x_np) <= 1e-14 * np.linalg.cond(A) * np.linalg.norm(x_np)
+    return accepted, L2
+
+
+matrices = st.integers(1, 6).flatmap(lambda n: st.tuples(
+    st.lists(st.lists(st.floats(-10, 10), min_size=n, max_size=n), min_size=n, max_size=n).map(np.array),
+    st.lists(st.floats(-10, 10), min_size=n, max_size=n).map(np.array)))
+
+
+@given(matrices)
+@example((1.2e-205 * np.array([[0.0, 1.0], [1.0, 0.0]]), np.zeros(2)))  # det² and ‖A‖_F² both underflow to 0
+def test_the_generated_lu_with_partial_pivoting_matches_numpy(Ab):
+    A, b = Ab
+    accepted, L2 = check_lu(A, b, clik._pivot_order(A))
+    assert not np.isfinite(L2) or L2 <= len(A) * (len(A) - 1) / 2  # partial pivoting: every |l| ≤ 1 (1 / 5e-324 = inf)
+    if clik._ratio(A.tolist()) < TOL:
+        assert not accepted
+
+
+@pytest.mark.parametrize("n", [3, 6])
+def test_solve_refuses_a_matrix_so_small_that_its_determinant_underflows(n):
+    x, ratio = clik._solve((1e-110 * np.eye(n)).tolist(), [1.0] * n)
+    assert ratio < TOL
+
+
+@given(st.integers(2, 6), st.integers(0, 2**32 - 1), st.floats(-12, 0), st.floats(-1, 1))
+def test_the_generated_lu_refuses_a_near_singular_matrix_and_solves_the_others(n, seed, log_s, log_scale):
+    rng = np.random.default_rng(seed)
+    U, V = (np.linalg.qr(rng.normal(size=(n, n)))[0] for _ in range(2))
+    s = 10.0**log_scale * np.r_[np.logspace(0, -1, n - 1), 10.0**log_s]
+    A, b = U @ np.diag(s) @ V.T, rng.normal(size=n)
+    accepted, _ = check_lu(A, b, clik._pivot_order(A))
+    if clik._ratio(A.tolist()) < TOL:
+        assert not accepted
+    if log_s > -3 and abs(log_scale) < 0.5:  # the bound is not vacuous: a well-conditioned matrix passes
+        assert accepted
+
+
+@pytest.mark.parametrize("name", ["anthropomorphic_spherical_wrist", "puma560", "stanford"])
+@given(data=st.data())
+def test_the_generated_lu_on_the_arms_jacobian_is_accurate_in_any_pivot_order_it_accepts(name, data):
+    arm = ARMS_6[name]
+    kin = arm.compiled()
+    q, q_other = (data.draw(configurations(arm)) for _ in range(2))
+    J = np.array(kin.flat(*q.tolist())[1])
+    b = data.draw(st.lists(st.floats(-10, 10), min_size=6, max_size=6).map(np.array))
+    accepted, _ = check_lu(J, b, clik._pivot_order(J), kin.J_code)
+    assert accepted or clik._ratio(J.tolist()) < 1e-2  # partial pivoting at q itself: refused only near a singularity
+    # the loop pivots in the order of the run's q_0, which may be far from q
+    check_lu(J, b, clik._pivot_order(np.array(kin.flat(*q_other.tolist())[1])), kin.J_code)
+
+
+def test_a_step_whose_lu_is_refused_is_solved_by_numpy_inside_the_generated_loop(monkeypatch):
+    arm = robots.load("anthropomorphic_spherical_wrist")  # a fresh arm: its loop is generated with the spy below
+    stale = (5, 3, 1, 4, 0, 2)  # a pivot order that partial pivoting takes elsewhere: multipliers > 10 here
+    J = np.array(arm.compiled().flat(*Q6.tolist())[1])
+    assert not check_lu(J, np.ones(6), stale, arm.compiled().J_code)[0]
+    target = np.r_[arm.fkine(Q6)[:3, 3], 0.0, 0.8, 0.0]
+    calls, numpy_solve = [], clik._solve
+
+    def solve(G, b):
+        calls.append(1)
+        return numpy_solve(G, b)
+
+    def step_loop(run, q):
+        raise AssertionError("the generated loop handed the run to the step loop")
+    with monkeypatch.context() as mp:
+        mp.setattr(clik, "_pivot_order", lambda A: stale)
+        mp.setattr(clik, "_solve", solve)
+        mp.setattr(clik, "_steps", step_loop)
+        fast = clik.simulate(arm, traj.constant(target), Q6, "inverse", "pose", 10.0, T=0.2,
+                             orientation_error="quaternion")
+    plain = clik.simulate(arm, traj.constant(target), Q6, "inverse", "pose", 10.0, T=0.2,
+                          orientation_error="quaternion", fast=False)
+    assert len(calls) > 0
+    for field in ("q", "qdot", "x", "e"):
+        assert np.allclose(getattr(fast, field), getattr(plain, field), rtol=0, atol=1e-9), field
+
+
+def test_the_six_dof_generated_loop_stops_where_j_a_turns_near_singular_and_the_step_loop_warns():
+    q0 = Q6.copy()
+    q0[4] = 0.05  # the run drives ϑ5 to 0: the wrist singularity
+    T = ARM6.fkine(np.r_[q0[:4], 0.0, q0[5]])
+    ref = traj.constant(np.r_[T[:3, 3], ori.rot_to_euler_zyz(T[:3, :3])])
+    args = (ARM6, ref, q0, "inverse", "pose", 50.0, 0.5, 1e-3, None, 0.0, "quaternion", None, 0.1, True)
+    run, q = clik._setup(*args)
+    k = clik._fused_loop(run, q)([], q, len(run.t) - 1, run.dt, run.x_d, run.xdot_d, run.R_d, run.w_d,
+                                 run.K_diagonal, run.min_step, TOL)
+    assert 0 < k < len(run.t) - 1
+    runs = []
+    for fast in (True, False):
+        with pytest.warns(KinematicSingularityWarning, match=f"close to a singularity at t = {run.t[k]:.4f} s"):
+            runs.append(clik.simulate(*args[:6], T=0.5, orientation_error="quaternion", fast=fast))
+    assert np.allclose(runs[0].q, runs[1].q, rtol=0, atol=1e-9)

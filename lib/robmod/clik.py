@@ -62,9 +62,13 @@ EULER_SINGULAR_TOL = 1e-10
 # --- orientation errors (book 3.7.3), for one pair R_e, R_d given as 3 × 3 arrays or nested lists ----------------
 
 def _relative_rotation(R_e, R_d):
-    """M = R_e R_dᵀ as rows of floats (the rotation that takes R_d to R_e), from which every error below follows."""
-    return [[R_e[i][0] * R_d[j][0] + R_e[i][1] * R_d[j][1] + R_e[i][2] * R_d[j][2] for j in range(3)]
-            for i in range(3)]
+    """M = R_e R_dᵀ as rows of floats (the rotation that takes R_d to R_e), from which every error below follows:
+    M_ij is row i of R_e dotted with row j of R_d."""
+    (a0, a1, a2), (b0, b1, b2), (c0, c1, c2) = R_e
+    (d0, d1, d2), (e0, e1, e2), (f0, f1, f2) = R_d
+    return [[a0 * d0 + a1 * d1 + a2 * d2, a0 * e0 + a1 * e1 + a2 * e2, a0 * f0 + a1 * f1 + a2 * f2],
+            [b0 * d0 + b1 * d1 + b2 * d2, b0 * e0 + b1 * e1 + b2 * e2, b0 * f0 + b1 * f1 + b2 * f2],
+            [c0 * d0 + c1 * d1 + c2 * d2, c0 * e0 + c1 * e1 + c2 * e2, c0 * f0 + c1 * f1 + c2 * f2]]
 
 
 def _vex2(M):
@@ -89,7 +93,8 @@ def _quaternion(M, v):
     so that Q_dᵀ Q_e ≥ 0; that quaternion is the one of Mᵀ = R_d R_eᵀ, so e_O = v / (4 η) with η = ½ √(1 + tr M)."""
     eta = 0.5 * math.sqrt(max(1.0 + M[0][0] + M[1][1] + M[2][2], 0.0))
     if eta > 1e-3:  # the error of v / (4 η) is about 1e-16 / η: 1e-13 at most here
-        return [x / (4.0 * eta) for x in v]
+        s = 0.25 / eta
+        return [v[0] * s, v[1] * s, v[2] * s]
     Q = ori.rot_to_quat(np.array(M).T, assume_valid=True)  # near a half turn v/η is 0/0: the robust conversion
     return Q[1:].tolist()
 
@@ -204,7 +209,7 @@ def _solve(G, b):
         A, B, C = e * j - g * i, g * h - d * j, d * i - e * h  # first column of the adjugate's transpose
         det = a * A + c * B + f * C
         F2 = a * a + c * c + f * f + d * d + e * e + g * g + h * h + i * i + j * j
-        if det * det >= dk.NEAR_SINGULAR_TOL ** 2 * F2 * F2 * max(F2, 1.0):  # |det| ≥ tol ‖G‖_F² max(‖G‖_F, 1)
+        if det * det > dk.NEAR_SINGULAR_TOL ** 2 * F2 * F2 * max(F2, 1.0):  # |det| > tol ‖G‖_F² max(‖G‖_F, 1)
             return [(A * b[0] + (f * i - c * j) * b[1] + (c * g - f * e) * b[2]) / det,
                     (B * b[0] + (a * j - f * h) * b[1] + (f * d - a * g) * b[2]) / det,
                     (C * b[0] + (c * h - a * i) * b[1] + (a * e - c * d) * b[2]) / det], 1.0
@@ -369,6 +374,7 @@ class _Run:
     damping: float
     q: list = field(default_factory=list)  # the configuration of the step under way, for messages
     R_e: list = field(default_factory=list)  # R_e at every step of a 6-D pose run with angle/axis or quaternion errors
+    #                                          (an (N+1, 3, 3) array once the generated loop's table is read)
 
     def __post_init__(self):
         reach = self.arm.reach()
@@ -516,71 +522,177 @@ _STEPS = {"open_loop": _open_loop, "inverse": _inverse, "pseudo_inverse": _pseud
 FUSED_SCHEMES = ("inverse", "open_loop")
 
 
-def _fused_loop(run):
+def _fused_loop(run, q):
     """The run's loop as one generated Python function with the arm's kinematics tape inlined, or None.
 
     Only for the plain case: the inverse or open-loop scheme, a diagonal gain, and a task without Euler angles.
-    The generated loop does what :func:`simulate`'s loop does with the same small functions (``_solve``, the
-    orientation errors), in the same order, so that the two agree to round-off (tested); it returns the number of
-    steps it took, and stops early, without raising, wherever the step loop would warn or stop (a near-singular
-    J_A, a large step): the step loop then runs the whole run again and says why.
+    The generated loop does what :func:`simulate`'s loop does with the same orientation-error functions, in the
+    same order, and solves J_A q̇ = u by straight-line LU (:func:`_lu_lines`) in the pivot order that partial
+    pivoting takes at q_0, with ``_solve`` (numpy's LU, the SVD) for a step whose LU is not accepted
+    (:func:`_accepted`), so that the two loops agree to round-off (tested). It appends each step to a flat table
+    (:func:`_table_result`) and returns the number of steps it took; it stops early, without raising, wherever the
+    step loop would warn or stop (a near-singular J_A, a large step): the step loop then runs the whole run again
+    and says why.
     """
     task = run.task
     if run.scheme not in FUSED_SCHEMES or run.K_diagonal is None \
             or task.orientation_error in ("euler_zyz", "angle_axis"):
         return None
-    kin = run.arm.compiled()
-    key = (task.name, task.orientation_error, run.scheme)
+    kin, J = run.arm.compiled(), run.pose(q)[1]
+    order = _pivot_order([J[r] for r in task.rows])
     cached = _LOOPS.setdefault(kin, {})
-    if key not in cached:
-        cached[key] = _generate_loop(kin, task, run.scheme, run.arm.n, run.arm.label)
-    return cached[key]
+    if (task, run.scheme, order) not in cached:
+        cached[task, run.scheme, order] = _generate_loop(kin, task, run.scheme, order, run.arm.label)
+    return cached[task, run.scheme, order]
 
 
-#: The generated loops of each arm's compiled kinematics (dropped with it), by (task, orientation error, scheme).
+#: The generated loops of each arm's compiled kinematics (dropped with it), by (task, scheme, pivot order).
 _LOOPS = weakref.WeakKeyDictionary()
 
 
-def _generate_loop(kin, task, scheme, n, label):
+def _pivot_order(A):
+    """The rows in which Gaussian elimination with partial pivoting finds its pivots (the largest |entry| left in
+    column k is in row order[k]) on the square matrix A: a tuple."""
+    A = np.array(A, dtype=float)
+    rest, order = list(range(len(A))), []
+    for k in range(len(A)):
+        r = max(rest, key=lambda i: abs(A[i, k]))
+        rest.remove(r)
+        order.append(r)
+        if A[r, k]:
+            A[rest] -= np.outer(A[rest, k] / A[r, k], A[r])
+    return tuple(order)
+
+
+def _operand(code):
+    """A Python expression as an operand of generated code: None for a constant 0, "1" for a constant 1."""
+    try:
+        value = float(code)
+    except ValueError:
+        return code if code.isidentifier() else f"({code})"
+    return None if value == 0 else "1" if value == 1 else f"({value!r})"
+
+
+def _times(a, b):
+    """The product of two operands of generated code, without a factor 1."""
+    return b if a == "1" else a if b == "1" else f"{a} * {b}"
+
+
+def _minus(a, b):
+    """a − b in generated code, for an operand a that may be None (a constant 0)."""
+    return f"{a} - {b}" if a else f"-{b}"
+
+
+def _lu_lines(A, b, order):
+    """Straight-line code for qd = A⁻¹ b by Gaussian elimination (LU), row ``order[k]`` pivoting column k.
+
+    A (n × n) and b (n) are Python expressions; a constant 0 entry drops its terms and a constant 1 pivot its
+    division (the structure of J, known when the code is made). The lines set qd0 … qd{n−1}, F2 = ‖A‖_F²,
+    det = ± det A (the product of the pivots) and L2 = Σ l_ik² over the multipliers; a zero pivot raises
+    ZeroDivisionError.
+    """
+    n = len(A)
+    a = {(i, j): _operand(A[i][j]) for i in range(n) for j in range(n)}
+    y = [_operand(c) for c in b]
+    lines = [f"F2 = {' + '.join(_times(c, c) for c in a.values() if c is not None) or '0.0'}"]
+    pivots, squares, rest = [], [], list(range(n))
+    for k, r in enumerate(order):
+        rest.remove(r)
+        if a[r, k] != "1":
+            pivots.append(a[r, k] or "0.0")
+            lines.append(f"i{k} = 1.0 / {a[r, k] or '0.0'}")
+        for i in [i for i in rest if a[i, k] is not None]:
+            mult = a[i, k] if a[r, k] == "1" else f"l{i}{k}"
+            lines += [f"{mult} = {a[i, k]} * i{k}"] if mult != a[i, k] else []
+            squares.append(_times(mult, mult))
+            for j in [j for j in range(k + 1, n) if a[r, j] is not None]:
+                lines.append(f"a{i}{j} = {_minus(a[i, j], _times(mult, a[r, j]))}")
+                a[i, j] = f"a{i}{j}"
+            if y[r] is not None:
+                lines.append(f"y{i} = {_minus(y[i], _times(mult, y[r]))}")
+                y[i] = f"y{i}"
+    for k in reversed(range(n)):  # back substitution, U qd = y
+        r = order[k]
+        s = " - ".join([y[r] or "0.0", *(_times(a[r, j], f"qd{j}") for j in range(k + 1, n) if a[r, j] is not None)])
+        lines.append(f"qd{k} = {s}" if a[r, k] == "1" else f"qd{k} = ({s}) * i{k}")
+    return lines + [f"det = {' * '.join(pivots) or '1.0'}", f"L2 = {' + '.join(squares) or '0.0'}"]
+
+
+def _accepted(n):
+    """The test (an expression of :func:`_lu_lines`' names and tol2 = tol²) that accepts the LU's q̇ and
+    σ_min / max(σ_max, 1) ≥ tol without an SVD: small multipliers, Σ l² ≤ 100, so each |l| ≤ 10 (every pivot at
+    least 0.1 of its column: threshold partial pivoting), and the bound σ_min ≥ |det| (n−1)^((n−1)/2) / ‖A‖_F^(n−1)
+    (AM–GM on σ_1² … σ_(n−1)², whose sum is at most ‖A‖_F²) with σ_max ≤ ‖A‖_F; strict, so that both sides
+    underflowing to 0 refuses."""
+    powers = " * ".join(["F2"] * (n - 1)) or "1.0"
+    return f"L2 <= 100.0 and det * det * {float((n - 1) ** (n - 1))!r} > tol2 * {powers} * (F2 if F2 > 1.0 else 1.0)"
+
+
+def _generate_loop(kin, task, scheme, order, label):
     """The source of :func:`_fused_loop`'s function, compiled."""
-    m = task.m
-    q = [f"q{i}" for i in range(n)]
-    t = {i: f"({c})" for i, c in enumerate(kin.T_code)}
-    J = [[f"({kin.J_code[r][c]})" for c in range(n)] for r in task.rows]
-    feedback = scheme != "open_loop"
-    if task.name == "pose":
-        p = [t[3], t[7], t[11]]
-        lines = [f"R_e = [[{t[0]}, {t[1]}, {t[2]}], [{t[4]}, {t[5]}, {t[6]}], [{t[8]}, {t[9]}, {t[10]}]]",
-                 "M = _relative_rotation(R_e, RD[k])", "v = _vex2(M)", "angle = _error_angle(M, v)",
-                 "e_o = _quaternion(M, v)",
-                 f"e = [{', '.join(f'xd[{i}] - {p[i]}' for i in range(3))}] + e_o",
-                 f"x = [{', '.join(p)}] + xd[3:]", "RE.append(R_e)"]
-        u = [f"xdot[{i}] + K{i} * e[{i}]" for i in range(3)] + [f"WD[k][{i - 3}] + K{i} * e[{i}]" for i in range(3, 6)]
-        if not feedback:
-            u = [f"xdot[{i}]" for i in range(3)] + [f"WD[k][{i - 3}]" for i in range(3, 6)]
-    else:
-        xs = [t[i] for i in task.translation]
-        if task.yaw is not None:
-            xs.append(f"xd[{task.yaw}] + (math.atan2({t[4]}, {t[0]}) - xd[{task.yaw}] + math.pi) % (2 * math.pi) "
-                      "- math.pi")
-        lines = [f"x = [{', '.join(xs)}]", f"e = [{', '.join(f'xd[{i}] - x[{i}]' for i in range(m))}]",
-                 "angle = None"]
-        u = [f"xdot[{i}] + K{i} * e[{i}]" if feedback else f"xdot[{i}]" for i in range(m)]
-    body = [*(line.strip() for line in kin.body), *lines,
-            f"JA = [{', '.join('[' + ', '.join(row) + ']' for row in J)}]",
-            f"qd, ratio = _solve(JA, [{', '.join(u)}])",
-            "if qd is None or ratio < tol or max(map(abs, qd)) * dt > min_step:", "    return k",
-            f"Q.append([{', '.join(q)}])", "QD.append(qd)", "X.append(x)", "E.append(e)", "A.append(angle)",
-            *(f"{qi} += qd[{i}] * dt" for i, qi in enumerate(q))]
+    n, m = kin.n, task.m
+    q, qd, e, u = ([f"{s}{i}" for i in range(k)] for s, k in (("q", n), ("qd", n), ("e", m), ("u", m)))
+    targets, error, x, ref, record = _measure_lines(kin, task)
+    body = [*(line.strip() for line in kin.body), *error,
+            *(f"u{i} = {r} + K{i} * e{i}" if scheme != "open_loop" else f"u{i} = {r}" for i, r in enumerate(ref)),
+            *_solve_lines([[kin.J_code[r][c] for c in range(n)] for r in task.rows], u, order),
+            f"if not ({' and '.join(f'abs({v}) * dt <= min_step' for v in qd)}):", "    return k",
+            f"table += ({', '.join(q + qd + x + e + record)},)",
+            *(f"{a} += {b} * dt" for a, b in zip(q, qd, strict=True))]
     source = "\n".join([
-        "def loop(Q, QD, X, E, A, RE, q, N, dt, XD, XDOT, RD, WD, K, min_step, tol):",
-        f"    {', '.join(q)}, = q", f"    {', '.join(f'K{i}' for i in range(m))}, = K",
-        "    for k in range(N + 1):", "        xd, xdot = XD[k], XDOT[k]", *("        " + line for line in body),
-        "    return N + 1"])
+        "def loop(table, q, N, dt, XD, XDOT, RD, WD, K, min_step, tol):",
+        f"    {', '.join(q)}, = q", f"    {', '.join(f'K{i}' for i in range(m))}, = K", "    tol2 = tol * tol",
+        f"    for {', '.join(targets)} in zip(range(N + 1), XD, XDOT{', RD, WD' if task.name == 'pose' else ''}):",
+        *("        " + line for line in body), "    return N + 1"])
     namespace = {"math": math, "_solve": _solve, "_relative_rotation": _relative_rotation, "_vex2": _vex2,
                  "_error_angle": _error_angle, "_quaternion": _quaternion}
     exec(compile(source, f"<robmod generated CLIK loop of {label}>", "exec"), namespace)  # noqa: S102
     return namespace["loop"]
+
+
+def _measure_lines(kin, task):
+    """The generated loop's x_e and e = x_d − x_e (for a 6-D pose e_O by the quaternion, eq. (3.91)): its loop
+    targets, the lines, x_e, ẋ_d (ω_d for e_O) row by row, and what the table records after q, q̇, x, e."""
+    m = task.m
+    xd, xdot = [f"xd{i}" for i in range(m)], [f"xdot{i}" for i in range(m)]
+    t = [_operand(c) or "0.0" for c in kin.T_code]
+    targets = ["k", f"({', '.join(xd)})", f"({', '.join(xdot)})"]
+    if task.name == "pose":
+        R_e = [t[0], t[1], t[2], t[4], t[5], t[6], t[8], t[9], t[10]]
+        lines = [f"R_e = (({', '.join(R_e[:3])}), ({', '.join(R_e[3:6])}), ({', '.join(R_e[6:])}))",
+                 "M = _relative_rotation(R_e, R_d)", "v = _vex2(M)", "angle = _error_angle(M, v)",
+                 *(f"e{i} = xd{i} - {t[j]}" for i, j in enumerate((3, 7, 11))), "e3, e4, e5 = _quaternion(M, v)"]
+        return ([*targets, "R_d", "(wd0, wd1, wd2)"], lines, [t[3], t[7], t[11], *xd[3:]],
+                [*xdot[:3], "wd0", "wd1", "wd2"], ["angle", *R_e])
+    lines = [*(f"xe{i} = {t[j]}" for i, j in enumerate(task.translation)),
+             *([f"xe{task.yaw} = xd{task.yaw} + (math.atan2({t[4]}, {t[0]}) - xd{task.yaw} + math.pi) "
+                "% (2 * math.pi) - math.pi"] if task.yaw is not None else []),
+             *(f"e{i} = xd{i} - xe{i}" for i in range(m))]
+    return targets, lines, [f"xe{i}" for i in range(m)], xdot, []
+
+
+def _solve_lines(J, u, order):
+    """The generated loop's q̇ = J_A⁻¹ u, eq. (3.72): the LU of :func:`_lu_lines` where :func:`_accepted` accepts it,
+    else ``_solve`` (numpy's LU, the SVD near a singularity); the loop returns where J_A is near-singular."""
+    n = len(J)
+    return ["try:", *("    " + line for line in _lu_lines(J, u, order)), f"    accepted = {_accepted(n)}",
+            "except ZeroDivisionError:", "    accepted = False",
+            "if not accepted:",
+            f"    qd, ratio = _solve([{', '.join('[' + ', '.join(row) + ']' for row in J)}], [{', '.join(u)}])",
+            "    if qd is None or ratio < tol:", "        return k",
+            f"    {', '.join(f'qd{i}' for i in range(n))}, = qd"]
+
+
+def _table_result(run, table):
+    """The Result of a generated loop from its flat table: per step q (n), q̇ (n), x (m), e (m) and, for a 6-D pose,
+    the error angle and R_e (9, row-major)."""
+    n, m = run.arm.n, run.task.m
+    T = np.array(table).reshape(len(run.t), -1)
+    Q, QD, X, E = np.split(T[:, :2 * (n + m)], np.cumsum([n, n, m]), axis=1)
+    A = None
+    if run.task.name == "pose":
+        A, run.R_e = T[:, 2 * (n + m)], T[:, 2 * (n + m) + 1:].reshape(-1, 3, 3)
+    return _result(run, Q, QD, X, E, A)
 
 
 # --- the run ------------------------------------------------------------------------------------------------------
@@ -746,14 +858,13 @@ def simulate(arm, ref, q0: ArrayLike, scheme: str = "inverse", task: str | None 
     """
     with _collector_paused():
         run, q = _setup(arm, ref, q0, scheme, task, K, T, dt, secondary, k0, orientation_error, KD, damping, fast)
-        loop = _fused_loop(run) if fast else None
+        loop = _fused_loop(run, q) if fast else None
         if loop is not None:
-            Q, QD, X, E, A = [], [], [], [], []
-            if loop(Q, QD, X, E, A, run.R_e, q, len(run.t) - 1, run.dt, run.x_d, run.xdot_d, run.R_d, run.w_d,
-                    run.K_diagonal, run.min_step, dk.NEAR_SINGULAR_TOL) == len(run.t):
-                return _result(run, Q, QD, X, E, A)
-            run.R_e.clear()  # the step loop runs the run again, and says what stopped the generated one
-        return _steps(run, q)
+            table = []
+            if loop(table, q, len(run.t) - 1, run.dt, run.x_d, run.xdot_d, run.R_d, run.w_d, run.K_diagonal,
+                    run.min_step, dk.NEAR_SINGULAR_TOL) == len(run.t):
+                return _table_result(run, table)
+        return _steps(run, q)  # the step loop runs the whole run, and says what stopped the generated one
 
 
 @contextlib.contextmanager
