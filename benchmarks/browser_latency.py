@@ -2,12 +2,15 @@
 
 JupyterLab on loopback and headless Chromium (Debian's ``chromium``) through Playwright open a small generated
 notebook with three live views: the three-link arm's joint sliders, the anthropomorphic arm in 3-D, and the CLIK
-gain sliders of chapter 05 (each move re-runs the 4000-step simulation). For each view a slider's arrow key is
+gain sliders of chapter 05 (each move re-runs the 4000-step simulation); and, for comparison, the three-link arm
+drawn by matplotlib in the kernel at every move (``widgets.interactive_output``), as a live view was drawn before
+robmod's views drew in the browser. For each view a slider's arrow key is
 pressed ``--steps`` times (default 50; the left arrow, down from the first value, so that a CLIK gain stays where
-the Euler step is stable); the time from each key press to the next frame drawn on the view's canvas (``drawImage``
-on its ``<canvas>``, or a new ``<img>`` or ``src`` in it) is taken in the page's own clock, one step at a time. Then
-the mouse drags the slider for two seconds and the frames drawn meanwhile give the frame rate while dragging (with
-the number of mouse moves sent). Median and 90th percentile per view.
+the Euler step is stable); the time from each key press to the next frame drawn on the view's canvas (robmod's
+views count their frames in the canvas's ``data-frames``; ``drawImage`` on a ``<canvas>``, or a new ``<img>`` or
+``src``, for other drawings) is taken in the page's own clock, one step at a time. Then the mouse drags the slider
+for two seconds and the frames drawn meanwhile give the frame rate while dragging (with the number of mouse moves
+sent). Median and 90th percentile per view.
 
 Run: python benchmarks/browser_latency.py [--steps 50]   (Playwright from requirements-browser.txt)
 """
@@ -28,8 +31,10 @@ TOKEN = "robmod-latency"
 FLAGS = ["--no-sandbox", "--disable-gpu", "--disable-quic", "--no-first-run", "--disable-background-networking",
          "--disable-component-update", "--disable-sync"]
 SETUP = """\
+import ipywidgets as W
+import matplotlib.pyplot as plt
 import numpy as np
-from robmod import clik, objectives as ob, robots, trajectory as traj, widgets
+from robmod import clik, objectives as ob, plot, robots, trajectory as traj, widgets
 PI = np.pi
 three, anthro = robots.load("three_link_planar"), robots.load("anthropomorphic")
 ref = traj.Reference(x=lambda t: np.stack([0.25 * (1 - np.cos(PI * t)), 0.25 * (2 + np.sin(PI * t)),
@@ -41,33 +46,43 @@ q_i = np.array([PI, -PI / 2, -PI / 2])
 
 def run(K_P=500.0, K_O=100.0):
     return clik.simulate(three, ref, q_i, "inverse", "planar_pose", np.diag([K_P, K_P, K_O]))
+
+
+def draw_three(q1):
+    plot.arm(three, [q1, -PI / 2, -PI / 2])
+    plt.show()
+
+
+s3 = W.FloatSlider(value=PI / 2, min=-PI, max=PI, step=0.01, continuous_update=True, description="ϑ1")
 """
 VIEWS = {  # name → the cell that shows it
     "three-link arm sliders (2-D)": "widgets.arm_sliders(three)",
     "anthropomorphic arm (3-D)": "widgets.arm_sliders(anthro)",
     "CLIK gain sliders (chapter 05)": "widgets.clik_gains(three, run, {'K_P': (500.0, 10.0, 5000.0), "
                                       "'K_O': (100.0, 10.0, 5000.0)})",
+    "for comparison: drawn in the kernel": "W.VBox([s3, widgets.interactive_output(draw_three, {'q1': s3})])",
 }
-# Every frame a view draws, in the page's clock: drawImage on a canvas, a new src on an img.
+# Every frame a view draws, in the page's clock: robmod's views count their frames in the canvas's data-frames
+# attribute; drawImage on a canvas and a new src on an img catch other drawings (an ipympl canvas, an image).
 INSTRUMENT = """
 window.__frames = [];
 window.__key = 0;
 document.addEventListener('keydown', () => { window.__key = performance.now(); }, true);
 const drawImage = CanvasRenderingContext2D.prototype.drawImage;
 CanvasRenderingContext2D.prototype.drawImage = function (...args) {
-  window.__frames.push([this.canvas, performance.now()]);
+  if (this.canvas.isConnected) window.__frames.push([this.canvas, performance.now()]);
   return drawImage.apply(this, args);
 };
 new MutationObserver((records) => {
   const now = performance.now();
   for (const r of records) {
-    if (r.type === 'attributes' && r.target.tagName === 'IMG') window.__frames.push([r.target, now]);
+    if (r.type === 'attributes') window.__frames.push([r.target, now]);
     for (const n of r.addedNodes || []) {
       if (n.tagName === 'IMG') window.__frames.push([n, now]);
       else if (n.querySelectorAll) for (const img of n.querySelectorAll('img')) window.__frames.push([img, now]);
     }
   }
-}).observe(document, {attributes: true, attributeFilter: ['src'], childList: true, subtree: true});
+}).observe(document, {attributes: true, attributeFilter: ['src', 'data-frames'], childList: true, subtree: true});
 """
 NEXT_FRAME = """([cell, since]) => {
   const f = window.__frames.find(([el, t]) => t > since && cell.contains(el));
@@ -109,24 +124,39 @@ def step_latencies(page, cell, steps):
     return out
 
 
+DRAG = """([x0, y, width, seconds]) => new Promise((resolve) => {
+  // One mouse move per animation frame, sent by the page itself, as Chromium delivers a real mouse's moves
+  // (coalesced to the display's frames: 60 a second when the page keeps up, fewer when its main thread is busy),
+  // so that the input rate does not depend on the test driver's round trips. The moves trace a triangle wave
+  // about the handle, one period a second. noUiSlider (the sliders of ipywidgets) follows mousemove on the
+  // document while a button is down.
+  const target = document.documentElement, start = performance.now();
+  let moves = 0;
+  const move = (now) => {
+    const t = (now - start) / 1000;
+    if (t > seconds) { resolve([start, now, moves]); return; }
+    moves += 1;
+    const clientX = x0 + 0.25 * width * (Math.abs(2 * (t % 1) - 1) - 0.5);
+    target.dispatchEvent(new MouseEvent('mousemove', {clientX, clientY: y, buttons: 1, bubbles: true}));
+    requestAnimationFrame(move);
+  };
+  requestAnimationFrame(move);
+})"""
+
+
 def drag_rate(page, cell, seconds=2.0):
     """Frames per second drawn while the mouse drags the view's first slider back and forth for ``seconds``, and
-    mouse moves per second sent."""
+    mouse moves per second sent (one per animation frame, as a real mouse's)."""
     box = cell.locator(".noUi-target").first.bounding_box()
     handle = cell.locator(".noUi-handle").first.bounding_box()
     y, x0 = box["y"] + box["height"] / 2, handle["x"] + handle["width"] / 2
     page.mouse.move(x0, y)
     page.mouse.down()
-    start, until, k = page.evaluate("() => performance.now()"), time.monotonic() + seconds, 0
-    while time.monotonic() < until:
-        k += 1
-        phase = (k % 80) / 40  # a triangle wave about the handle: right, back, left, back
-        page.mouse.move(x0 + 0.25 * box["width"] * (min(phase, 2 - phase) - 0.5), y)
+    start, end, moves = page.evaluate(DRAG, [x0, y, box["width"], seconds])
     page.mouse.up()
-    end = page.evaluate("() => performance.now()")
     frames = page.evaluate("([cell, a, b]) => window.__frames.filter(([el, t]) => t > a && t < b"
                            " && cell.contains(el)).length", [cell.element_handle(), start, end])
-    return 1000 * frames / (end - start), 1000 * k / (end - start)
+    return 1000 * frames / (end - start), 1000 * moves / (end - start)
 
 
 def percentile(values, p):
@@ -159,7 +189,7 @@ def main():
             page.get_by_role("menuitem", name="Run").click()
             page.get_by_text("Run All Cells", exact=True).click()
             cells = page.locator(".jp-CodeCell")
-            print(f"{'view':34s} {'median':>8s} {'p90':>8s} {'missed':>7s} {'drag':>10s} {'moves':>8s}")
+            print(f"{'view':38s} {'median':>8s} {'p90':>8s} {'missed':>7s} {'drag':>10s} {'moves':>8s}")
             for k, name in enumerate(VIEWS, start=1):
                 cell = cells.nth(k)
                 cell.locator(".noUi-handle").first.wait_for(timeout=300_000)
@@ -168,7 +198,7 @@ def main():
                 ms = step_latencies(page, cell, args.steps)
                 seen = [m for m in ms if m is not None]
                 rate, moves = drag_rate(page, cell)
-                print(f"{name:34s} {statistics.median(seen):6.0f} ms {percentile(seen, 90):5.0f} ms "
+                print(f"{name:38s} {statistics.median(seen):6.0f} ms {percentile(seen, 90):5.0f} ms "
                       f"{len(ms) - len(seen):7d} {rate:6.1f} fps {moves:6.0f}/s", flush=True)
             browser.close()
 

@@ -1,5 +1,6 @@
 """Lecture mode in a real browser: JupyterLab on loopback, headless Chromium driven by Playwright, chapter 00 run,
-a joint slider moved — the printed pose and the figure (an ipympl canvas) must change.
+a joint slider moved — the printed pose and the view (a canvas drawn in the browser) must change; and the browser
+module of the views (lib/robmod/live_view.js) computes what the library computes.
 
 Skipped, with the reason, where Chromium (Debian's ``chromium``) or Playwright is missing; ``.ci/run`` installs both.
 """
@@ -8,8 +9,11 @@ import shutil
 import time
 from pathlib import Path
 
+import numpy as np
 import pytest
 from fixtures.lab import serve
+
+from robmod import differential, plot, robots
 
 ROOT = Path(__file__).resolve().parents[1]
 CHROMIUM = shutil.which("chromium")
@@ -62,3 +66,53 @@ def test_a_slider_moves_the_arm_and_updates_the_pose(lab, tmp_path):
         browser.close()
     assert after_text != before_text, "the printed pose did not change when the slider moved"
     assert after_png != before_png, "the figure was not redrawn when the slider moved"
+
+
+@pytest.fixture(scope="module")
+def live_view():
+    """A blank page with robmod's browser module imported as ``window.view``."""
+    source = (ROOT / "lib" / "robmod" / "live_view.js").read_text()
+    with sync_api.sync_playwright() as p:
+        browser = p.chromium.launch(executable_path=CHROMIUM, args=FLAGS)
+        page = browser.new_page()
+        page.evaluate("async (src) => { window.view = await import('data:text/javascript;base64,' + "
+                      "btoa(unescape(encodeURIComponent(src)))); }", source)
+        yield page
+        browser.close()
+
+
+@pytest.mark.parametrize("name", robots.names())
+def test_the_views_kinematics_in_the_browser_are_the_arms(live_view, name):
+    arm = robots.load(name)
+    Q = arm.random_q(6, seed=4)
+    out = live_view.evaluate("([body, Q]) => Q.map((q) => new Function('values', body)(q))",
+                             [arm.compiled().script, Q.tolist()])
+    for q, kin in zip(Q, out, strict=True):
+        T = arm.fkine_all(q)
+        frames = np.array(kin["T"]).reshape(-1, 3, 4)
+        assert np.allclose(frames[:-1], T[:, :3], rtol=0, atol=1e-12)
+        assert np.allclose(frames[-1], arm.fkine(q)[:3], rtol=0, atol=1e-12)
+        assert np.allclose(kin["J"], arm.jacobian(q), rtol=0, atol=1e-12)
+        d = [link.d + (0.0 if revolute else qi) for link, revolute, qi in zip(arm.links, arm.revolute, q, strict=True)]
+        assert np.allclose(kin["d"], d, rtol=0, atol=1e-12)
+
+
+@pytest.mark.parametrize("name, force", [("two_link_planar", False), ("two_link_planar", True),
+                                         ("anthropomorphic", False), ("anthropomorphic", True)])
+def test_the_views_ellipses_in_the_browser_are_plots(live_view, name, force):
+    arm = robots.load(name)
+    rows = "planar_position" if arm.planar else "position"
+    for q in arm.random_q(5, seed=2):
+        J = differential.task_jacobian(arm.jacobian(q), rows)
+        U, lengths = plot.ellipse_axes(arm, J, 0.3, force)
+        got = live_view.evaluate("([J, force, cap]) => view.ellipseAxes(J, 0.3, force, cap)",
+                                 [J.tolist(), force, 10 * arm.reach()])
+        A, B = U * lengths, np.array(got["U"]) * got["lengths"]  # the same ellipse: the same A Aᵀ, any axis order
+        assert np.allclose(A @ A.T, B @ B.T, rtol=1e-9, atol=1e-12)
+
+
+def test_the_views_ellipse_is_capped_at_a_singularity(live_view):
+    arm = robots.load("two_link_planar")
+    J = differential.task_jacobian(arm.jacobian([0.3, 0.0]), "planar_position")  # stretched out: σ_2 = 0
+    got = live_view.evaluate("(J) => view.ellipseAxes(J, 0.3, true, 20)", J.tolist())
+    assert max(got["lengths"]) == 20 and all(np.isfinite(got["lengths"]))

@@ -65,18 +65,30 @@ def test_slider_ranges_follow_the_limits():
     assert np.isclose(sliders[0].min, -np.pi) and np.isclose(sliders[0].max, np.pi)
 
 
-def test_live_views_move_the_artists_of_one_figure_while_dragged():
+def test_live_views_are_drawn_in_the_browser_from_the_arms_generated_kinematics():
     arm = robots.load("anthropomorphic")
-    box = widgets.arm_sliders(arm)
-    sliders, canvas = box.children[0].children[0].children, box.children[1]
+    box = widgets.arm_sliders(arm, q0=[0.1, 0.7, -0.2])
+    sliders, view = box.children[0].children[0].children, box.children[1]
     assert all(s.continuous_update for s in sliders)
-    figure, links = canvas.figure, canvas.figure.axes[0].get_lines()[0]
-    before = np.array(links.get_data_3d())
-    sliders[1].value = 0.7
-    assert canvas.figure is figure and figure.axes[0].get_lines()[0] is links  # moved, not redrawn anew
-    after = np.array(links.get_data_3d())
-    assert not np.allclose(before, after)
-    assert np.allclose(after.T[-1], arm.fkine([0.0, 0.7, 0.0])[:3, 3])  # the tip where T_e puts it
+    assert list(view.controls) == list(sliders)  # the view follows these sliders in the browser
+    scene = view.scene
+    assert scene["kinematics"] == arm.compiled().script and scene["dim"] == 3
+    assert scene["arm"]["labels"] == ["0, 1", None, "2", "3"]  # frames 0 and 1 share an origin, as in plot.arm
+    assert np.isclose(scene["half"], arm.reach()) and np.allclose(scene["view"], plot.VIEW)
+    planar = widgets.arm_sliders(robots.load("three_link_planar")).children[1].scene
+    assert planar["dim"] == 2 and "ellipses" not in planar
+    explorer = widgets.jacobian_explorer(robots.load("two_link_planar"), force=True).children[1].scene
+    assert [e["name"] for e in explorer["ellipses"]] == ["velocity", "force"] and explorer["ellipses"][1]["force"]
+    rotation = widgets.rotation_explorer().children[1]
+    assert rotation.scene["rotation"] and len(rotation.controls) == 4  # the representation and three angles
+
+
+def test_the_script_is_the_kinematics_tape_in_javascript():
+    arm = robots.load("stanford")
+    script = arm.compiled().script
+    assert script.startswith("const [q0, q1, q2, q3, q4, q5] = values;")
+    assert script.count("\nconst x") == len(arm.compiled().body)  # one line per assignment of the Python tape
+    assert "Math.cos(q0)" in script and "return {T: [" in script and "math." not in script
 
 
 def test_clik_gains_reruns_the_simulation_and_shows_what_went_wrong():
@@ -96,8 +108,14 @@ def test_clik_gains_reruns_the_simulation_and_shows_what_went_wrong():
     slider, message = box.children[0].children[0].children[0], box.children[0].children[1]
     assert slider.continuous_update and runs == [50.0]
     slider.value = 200.0
-    assert runs[-1] == 200.0 and message.value == ""
-    assert "K = 200" in box.children[1].figure.texts[0].get_text()  # the title follows the gains
+    assert runs[-1] == 200.0 and "K = 200" in message.value and "max ‖e_P‖" in message.value
+    figure = box.children[1].figure  # the report the browser draws: the run's lines, as plot.ClikReport lays out
+    titles = [panel["title"] for panel in figure["panels"]]
+    assert titles[1:3] == ["joint positions", "joint velocities"] and figure["width"] > figure["height"]
+    q_lines = figure["panels"][1]["lines"]
+    first = np.frombuffer(q_lines[0]["points"], dtype=np.float32).reshape(-1, 2)
+    res = run(200.0)
+    assert np.allclose(first[-1], [res.t[-1], res.q[-1, 0]], atol=1e-5)  # the last point of q_1 is the run's
     slider.value = 1000.0
     assert "too stiff" in message.value and runs[-1] == 200.0  # the last run stays
 

@@ -361,6 +361,10 @@ CASES = {
     "plot.EllipseDrawing.update": M(Lazy(lambda: plot.EllipseDrawing(plot.axes(2), [0.0, 0.0], np.eye(2), [1.0, 0.5])),
                                     "update", center=[0.0, 0.0], U=np.eye(2), lengths=[1.0, 0.5], examples=3),
     "plot.ClikReport": F(res=RESULT, arm=ARM2, examples=3),
+    "plot.arm_scene": F(robot=ARM3, q=Q3, frames=True, title="t", workspace=10, joints=("q",),
+                        kinds={"workspace": "count"}, examples=3),
+    "plot.rotation_scene": F(script="return {R: [1, 0, 0, 0, 1, 0, 0, 0, 1]};", title="t", examples=3),
+    "plot.figure_scene": F(fig=Lazy(lambda: plot.ClikReport(RESULT.get(), ARM2.get()).fig), examples=3),
     "plot.ClikReport.update": M(Lazy(lambda: plot.ClikReport(RESULT.get(), ARM2.get())), "update", res=RESULT,
                                 examples=3),
     # grading (the nbgrader contract of the exercises)
@@ -448,7 +452,8 @@ CASES = {
     "transforms.compose": C(lambda A1, A2, frame="current": transforms.compose(A1, A2, frame=frame), A1=T4,
                             A2=np.eye(4), frame="current"),
     # widgets
-    "widgets.arm_sliders": F(arm=ARM2, q0=Q2, frames=True, joints=("q0",), examples=3),
+    "widgets.arm_sliders": F(arm=ARM2, q0=Q2, frames=True, workspace=10, joints=("q0",), kinds={"workspace": "count"},
+                             examples=3),
     "widgets.jacobian_explorer": F(arm=ARM2, q0=Q2, task="planar_position", scale=0.3,
                                    force=False, joints=("q0",), examples=3),
     "widgets.rotation_explorer": F(angles=(0.5, 0.6, -0.3), representation="ZYZ Euler",

@@ -372,6 +372,38 @@ def _arm_view(robot, ax):
         _square(ax, robot.base[:2, 3], 1.1 * span)
 
 
+def arm_scene(robot, q, frames=True, title=None, workspace=0):
+    """What a live view in the browser (:mod:`robmod.widgets`) draws of ``robot``, as :class:`ArmDrawing` at ``q``
+    with ``limits`` draws it: the same view box, lengths and frame labels, and the arm's generated kinematics
+    (:attr:`robmod.symbolic.CompiledKinematics.script`); with ``workspace`` that many end-effector positions
+    sampled uniformly in the joint ranges (seeded), a faint cloud, as :func:`arm_workspace` samples. A JSON-ready
+    dict."""
+    from ._checks import samples as sample_shape  # the parameter's name would shadow it at module level
+
+    robot, frames = serial_arm(robot, "robot"), flag(frames, "frames")
+    if np.ndim(workspace) != 0:
+        raise TypeError(f"workspace must be a count of samples (an int ≥ 0); got {describe(workspace)}")
+    (count,) = sample_shape(workspace, "workspace")
+    if title is not None and not isinstance(title, str):
+        raise TypeError(f"title must be a str (or None: the arm's title); got {describe(title)}")
+    q = robot.check_q(q)
+    if q.ndim != 1:
+        raise ValueError(f"q must be one configuration of {robot.n} joints; got shape {q.shape}")
+    span, dim = _span(robot), 2 if robot.planar else 3
+    names = [str(i + robot.first_joint - 1) for i in range(robot.n + 1)]
+    tool = not np.allclose(robot.tool, np.eye(4))
+    T = robot.fkine_all(q)
+    origins = np.concatenate([T[:, :3, 3], (T[-1] @ robot.tool)[None, :3, 3]]) if tool else T[:, :3, 3]
+    labels = _label_groups(origins, names + ["e"] * tool, 1e-6 * span) if frames else []
+    center = robot.base[:3, 3] + ([0.0, 0.0, 0.2 * span] if dim == 3 else 0.0)
+    return {"dim": dim, "title": robot.title if title is None else title, "view": list(VIEW),
+            "center": center.tolist(), "half": float(span if dim == 3 else 1.1 * span),
+            "kinematics": robot.compiled().script,
+            "arm": {"n": robot.n, "frames": frames, "labels": labels, "tool": tool, "joint_axes": True,
+                    "axis_length": 0.22 * span, "frame_scale": 0.12 * span},
+            "cloud": np.round(robot.fkine(robot.random_q(count, seed=0))[:, :3, 3], 4).tolist()}
+
+
 def arm(robot, q, ax=None, frames=True, color=LINK_COLOR, label=None, alpha=1.0, limits=True, lw=4,
         joint_axes=True, frame_scale=None):
     """Draw ``robot`` at configuration ``q``: links, joints, base and end-effector, joint axes, frames 0 … n, e.
@@ -838,6 +870,17 @@ class RotationDrawing(FrameDrawing):
         _cube(ax, np.zeros(3), 1.15, unit="")
 
 
+def rotation_scene(script, title=""):
+    """What a live view in the browser (:mod:`robmod.widgets`) draws of a rotation, as :class:`RotationDrawing`
+    does: the reference frame (faint) and the rotated one (its axes named) on the cube of half-width 1.15;
+    ``script`` is the body of a JavaScript function of the view's control values returning ``{R: 9 entries}``."""
+    for name, value in (("script", script), ("title", title)):
+        if not isinstance(value, str):
+            raise TypeError(f"{name} must be a str; got {describe(value)}")
+    return {"dim": 3, "title": title, "view": list(VIEW), "center": [0.0, 0.0, 0.0], "half": 1.15, "unit": "",
+            "kinematics": script, "rotation": True}
+
+
 def rotation(R, ax=None, label="R", reference=True, axis_names=("x'", "y'", "z'")):
     """Draw the frame rotated by R (solid, its axes named) over the reference frame (faint), both at the origin."""
     ax = axes(3, ax)
@@ -1170,6 +1213,66 @@ class ClikReport:
         if self.stick_ax is not None:
             lines += [self.desired, self.actual, *self.stick_lines]
         return [*lines, self.title]
+
+
+_TEX = [(r"\dot q", "q̇"), (r"\|", "‖"), (r"\phi", "φ"), (r"\theta", "ϑ"), ("{", ""), ("}", ""), ("$", "")]
+_SUBSCRIPTS = str.maketrans("0123456789", "₀₁₂₃₄₅₆₇₈₉")
+
+
+def _plain(label):
+    """A label's mathtext as plain text, for a browser that draws it: '$\\dot q_{1}$ [rad/s]' → 'q̇₁ [rad/s]'."""
+    for tex, text in _TEX:
+        label = label.replace(tex, text)
+    return re.sub(r"_(\d+)", lambda m: m.group(1).translate(_SUBSCRIPTS), label)
+
+
+def _dashes(line):
+    return {"-": None, "--": [6, 3], "-.": [6, 3, 1, 3], ":": [1, 3]}.get(line.get_linestyle())
+
+
+def _line_scene(ax, line):
+    """One line of ``ax``: its points as float32 bytes (x, y[, z] interleaved; NaN breaks it), and its style."""
+    xyz = np.array(line.get_data_3d() if _is_3d(ax) else line.get_data(), dtype=float)
+    if xyz.shape[1] > 500 and np.all(np.isfinite(xyz)):  # a long path: 500 points look the same, weigh less
+        xyz = xyz[:, np.unique(np.r_[np.arange(0, xyz.shape[1], -(-xyz.shape[1] // 500)), xyz.shape[1] - 1])]
+    if not _is_3d(ax) and line.get_transform() != ax.transData:  # axhline: x in axes fractions, across the axes
+        xyz[0] = np.interp(xyz[0], [0, 1], ax.get_xlim())
+    marker = line.get_marker() if line.get_marker() not in ("None", None, "", " ") else None
+    return {"points": xyz.T.astype(np.float32).tobytes(), "dim": len(xyz), "color": mpl.colors.to_hex(line.get_color()),
+            "width": float(line.get_linewidth()) if line.get_linestyle() not in ("None", "") else 0.0,
+            "dash": _dashes(line), "alpha": 1.0 if line.get_alpha() is None else float(line.get_alpha()),
+            "marker": marker, "size": float(line.get_markersize()),
+            "fill": mpl.colors.to_hex(line.get_markerfacecolor()) if marker else None}
+
+
+def figure_scene(fig):
+    """What a browser view (:mod:`robmod.widgets`) draws of a matplotlib figure of lines: each axes' place, limits,
+    log scale, view, labels (mathtext made plain), legend, texts and lines (:func:`_line_scene`), without drawing
+    the figure. JSON-ready but for the lines' bytes, which go as binary buffers."""
+    if not isinstance(fig, Figure):
+        raise TypeError(f"fig must be a matplotlib Figure (e.g. plot.ClikReport(...).fig); got {describe(fig)}")
+    width, height = fig.get_size_inches() * fig.dpi
+    panels = []
+    for ax in fig.axes:
+        three = _is_3d(ax)
+        legend = ax.get_legend()
+        entries = [[_plain(text.get_text()), mpl.colors.to_hex(handle.get_color())]
+                   for handle, text in zip(legend.legend_handles, legend.get_texts(), strict=True)
+                   if hasattr(handle, "get_color")] if legend is not None else []
+        panel = {"box": [float(b) for b in ax.get_position().bounds], "dim": 3 if three else 2,
+                 "title": _plain(ax.get_title()), "xlabel": _plain(ax.get_xlabel()), "ylabel": _plain(ax.get_ylabel()),
+                 "xlim": [float(v) for v in ax.get_xlim()], "ylim": [float(v) for v in ax.get_ylim()],
+                 "log": ax.get_yscale() == "log", "legend": entries, "axis": bool(ax.axison),
+                 "equal": three or ax.get_aspect() == 1.0,
+                 "lines": [_line_scene(ax, line) for line in ax.get_lines()],
+                 "texts": [[_plain(t.get_text()), *t.get_position()] for t in ax.texts
+                           if t.get_transform() == ax.transAxes],
+                 "circles": [[*p.center, p.radius, mpl.colors.to_hex(p.get_facecolor()), float(p.get_alpha() or 1)]
+                             for p in ax.patches if isinstance(p, mpl.patches.Circle)]}
+        if three:
+            panel |= {"zlim": [float(v) for v in ax.get_zlim()], "view": [float(ax.elev), float(ax.azim)]}
+        panels.append(panel)
+    return {"width": float(width), "height": float(height), "title": _plain(fig.get_suptitle()), "panels": panels}
 
 
 def clik_report(res, arm=None, title=None, log_errors=True, w_unit=None, obstacle=None):

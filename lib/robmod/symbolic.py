@@ -209,43 +209,58 @@ class CompiledKinematics:
     def __init__(self, arm):
         serial_arm(arm)
         q = sp.symbols(f"q0:{arm.n}", real=True)
-        lines = []
+        tape = []
 
         def bind(expr):
             """A name for each non-trivial intermediate, so the code is a short tape of assignments."""
             if expr.is_Atom or (expr.is_Mul and len(expr.args) == 2 and expr.args[0].is_Number
                                 and expr.args[1].is_Atom):
                 return expr
-            name = sp.Symbol(f"x{len(lines)}", real=True)
-            lines.append(f"    {name} = {sp.pycode(expr)}")
+            name = sp.Symbol(f"x{len(tape)}", real=True)
+            tape.append((name, expr))
             return name
 
         F = sp.Matrix(arm.base.tolist()).applyfunc(_number)
-        frames = [F]
+        frames, offsets = [F], []
         for qi, link, (a, d0, ca, sa) in zip(q, arm.links, _numbers(arm), strict=True):
             theta = qi + _number(link.theta) if link.revolute else _number(link.theta)
             d = d0 if link.revolute else d0 + qi
             ct, st = bind(sp.cos(theta)), bind(sp.sin(theta))
             F = (F * sp.Matrix(dh_rows(a, d, ct, st, ca, sa, assume_valid=True))).applyfunc(bind)
             frames.append(F)
+            offsets.append(d)
         T = (F * sp.Matrix(arm.tool.tolist()).applyfunc(_number)).applyfunc(bind)
         J = sp.Matrix.hstack(*_columns(arm, frames[:-1], T[:3, 3])).applyfunc(bind)
         #: The tape: assignments from the joint names q0 … q{n-1} (one indented line each), then T_e's 12 entries
         #: (3 × 4, row-major) and J's 6 × n entries as Python expressions of the tape's names, for code that inlines it.
-        self.body = lines
+        self.body = [f"    {name} = {sp.pycode(expr)}" for name, expr in tape]
         self.T_code = [sp.pycode(x) for x in T[:3, :]]
         self.J_code = [[sp.pycode(x) for x in row] for row in J.tolist()]
         J_rows = ", ".join("[" + ", ".join(row) + "]" for row in self.J_code)
-        source = "\n".join([f"def kinematics({', '.join(map(str, q))}):", *lines,
+        source = "\n".join([f"def kinematics({', '.join(map(str, q))}):", *self.body,
                             f"    return [{', '.join(self.T_code)}], [{J_rows}]"])
         namespace = {"math": math}
         exec(compile(source, f"<robmod generated kinematics of {arm.label}>", "exec"), namespace)  # noqa: S102
         self.n, self.source, self.flat = arm.n, source, namespace["kinematics"]
+        #: The same tape in JavaScript, the body of a function of ``values`` (the joint values) that returns
+        #: ``{T: [T_0, T_1, …, T_n, T_e] each 3 × 4 row-major, d: [d_1 … d_n], J: 6 × n rows}``: what a live view
+        #: draws in the browser (robmod.widgets), from the same formula.
+        self.script = _javascript(q, tape, [*frames, T], offsets, J)
 
     def __call__(self, q):
         """(T_e[:3] as a 3 × 4 array, J as a 6 × n array) at one configuration ``q`` (n,)."""
         T, J = self.flat(*np.asarray(q, dtype=float).tolist())
         return np.array(T).reshape(3, 4), np.array(J)
+
+
+def _javascript(q, tape, frames, offsets, J):
+    """The body of a JavaScript function of ``values`` returning the frames, offsets d_i and J (see ``script``)."""
+    js = sp.printing.jscode
+    matrices = ", ".join("[" + ", ".join(js(x) for x in F[:3, :]) + "]" for F in frames)
+    rows = ", ".join("[" + ", ".join(js(x) for x in row) + "]" for row in J.tolist())
+    return "\n".join([f"const [{', '.join(map(str, q))}] = values;",
+                      *(f"const {name} = {js(expr)};" for name, expr in tape),
+                      f"return {{T: [{matrices}], d: [{', '.join(js(d) for d in offsets)}], J: [{rows}]}};"])
 
 
 def _number(x):

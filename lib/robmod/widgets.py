@@ -1,11 +1,18 @@
 """Lecture tools: live views of an arm, its Jacobian and ellipses, a rotated frame, and the gains of a CLIK run.
 
-Each tool returns an ipywidgets box (controls and numbers above a figure); display it as the last expression of a
-cell. The figure is an ipympl canvas (``_LiveFigure``): matplotlib draws it in the kernel and the browser
-shows it, so the sliders move it while they are dragged, and a 3-D view turns (left button) and zooms (right
-button) with the mouse. Only what moves is redrawn (blitting over a kept background); a rescaled or turned view
-is redrawn whole. Nothing comes from a CDN: ipympl's front end is installed with the package. Everything
-works in JupyterLab 4 and Notebook 7; in tests the boxes are plain objects (``tool.children``, ``html.value``)::
+Each tool returns an ipywidgets box (controls and numbers above a view); display it as the last expression of a
+cell. The arm, Jacobian and rotation views are drawn in the browser (``_BrowserView``, an anywidget module,
+``live_view.js``): the kernel sends the scene once, with the arm's kinematics as code generated from the same
+formula as the Python code (:attr:`robmod.symbolic.CompiledKinematics.script`), and the view follows its sliders
+there, at the display's rate, with no round trip to the kernel; a 3-D view turns (left button), zooms (wheel) and
+goes back to its first view (double click). The numbers beside it come from the kernel, a moment later. Why: a
+round trip through the kernel for every frame costs a JupyterLab page more than 50 ms on a modest laptop (its
+messages, the kernel's busy and idle, ipywidgets' one message in flight), so a kernel-drawn view cannot reach 20
+frames per second while a slider is dragged; ``benchmarks/browser_latency.py`` measures both. The CLIK gain
+sliders re-run a simulation in the kernel at every move; its report (:class:`robmod.plot.ClikReport`, laid out by
+matplotlib but never drawn there) goes to the browser as lines (:func:`robmod.plot.figure_scene`) and is drawn
+there. Nothing comes from a CDN: anywidget's front end is installed with the package. Everything works in
+JupyterLab 4 and Notebook 7; in tests the boxes are plain objects (``tool.children``, ``html.value``)::
 
     from robmod import robots, widgets
     widgets.arm_sliders(robots.load("anthropomorphic"))
@@ -22,37 +29,27 @@ as if nothing happened), or forever without one. Upstream, unfixed in nbclient 0
 jupyter/nbclient#312, jupyter/jupyter_client#1059. ``tests/test_headless.py`` fails on any cell that captures.
 """
 
+import asyncio
 import html
 import math
 import sys
 import traceback
 import warnings
+from pathlib import Path
 
+import anywidget
 import ipywidgets as w
-import matplotlib
-import matplotlib.pyplot as plt
 import numpy as np
+import sympy as sp
+import traitlets
+from IPython import get_ipython
 from matplotlib.figure import Figure
 
 from . import differential as dk
 from . import orientation as ori
-from . import plot
+from . import plot, symbolic
 from ._checks import choice, describe, flag, function, number, serial_arm, vectors
 from .errors import RepresentationSingularityWarning, SingularityError
-
-
-def _canvas_classes():
-    """ipympl's Canvas and FigureManager. Importing ipympl switches pyplot to its own backend (it calls
-    ``matplotlib.use``); the backend in use is put back at once, so the course's static figures stay inline."""
-    backend = matplotlib.get_backend()
-    from ipympl.backend_nbagg import Canvas, FigureManager
-
-    if matplotlib.get_backend() != backend:
-        plt.switch_backend(backend)
-    return Canvas, FigureManager
-
-
-_Canvas, _FigureManager = _canvas_classes()  # at import, before a cell has figures that the switch would close
 
 
 def _matrix_html(M, title):
@@ -63,10 +60,26 @@ def _matrix_html(M, title):
     return f"<b>{html.escape(title)}</b><table style='font-family:monospace'>{rows}</table>"
 
 
-def _slider(description, value, lo, hi, step):
-    """A slider that reports every step while it is dragged."""
-    return w.FloatSlider(value=float(value), min=float(lo), max=float(hi), step=step, description=description,
-                         continuous_update=True, readout_format=".3f", layout=w.Layout(width="320px"))
+class _DragSlider(w.FloatSlider):
+    """A FloatSlider whose kernel does not echo each dragged value back to the browser (ipywidgets' ``echo_update``,
+    needed only by a second front end on the same kernel): one message less per frame."""
+
+    value = traitlets.CFloat(0.0, help="Float value").tag(sync=True, echo_update=False)
+
+
+class _DragLogSlider(w.FloatLogSlider):
+    """A FloatLogSlider that does not echo either (:class:`_DragSlider`)."""
+
+    value = traitlets.CFloat(1.0, help="Float value").tag(sync=True, echo_update=False)
+
+
+def _slider(description, value, lo, hi, step, readout=".3f", log=False):
+    """A slider that reports every step while it is dragged (in steps of log10 of the value with ``log``)."""
+    common = dict(value=float(value), step=step, description=description, continuous_update=True,
+                  readout_format=readout, layout=w.Layout(width="320px"))
+    if log:
+        return _DragLogSlider(base=10, min=math.log10(lo), max=math.log10(hi), **common)
+    return _DragSlider(min=float(lo), max=float(hi), **common)
 
 
 def _one(x, n, name, what):
@@ -86,64 +99,60 @@ def _joint_sliders(arm, q0):
     return [_slider(name, q0[i], *lim[i], 0.01) for i, name in enumerate(arm.joint_names)], w.HTML()
 
 
-class _LiveFigure:
-    """A matplotlib figure on an ipympl canvas (``.canvas``, a widget) that redraws only its moving artists.
+class _BrowserView(anywidget.AnyWidget):
+    """A live view drawn in the browser by ``live_view.js`` from a scene sent once (:func:`robmod.plot.arm_scene`,
+    :func:`robmod.plot.rotation_scene`): the view follows its ``controls`` (sliders) there, at the display's rate,
+    with no round trip to the kernel, and a 3-D view turns and zooms with the mouse. With ``scene["figure"]`` it
+    draws the ``figure`` the kernel sends instead (:func:`robmod.plot.figure_scene`), at every change."""
 
-    Draw the figure with :mod:`robmod.plot` into ``.figure``, hand the artists that change to :meth:`animate`,
-    then call :meth:`refresh` after moving them (``set_data``): it restores the background kept from the last
-    full draw, draws the moving artists over it and sends the changed pixels. ``refresh(full=True)`` (after a
-    rescale) redraws everything; so does the canvas itself when the mouse turns a 3-D view.
-    """
-
-    def __init__(self, figsize=plot.FIGSIZE):
-        self.figure = Figure(figsize=figsize)  # not pyplot's: never shown inline
-        self.canvas = _Canvas(self.figure)
-        _FigureManager(self.canvas, 0)  # its toolbar and message handling; not registered with pyplot
-        self.canvas.header_visible = False
-        self.canvas.footer_visible = False
-        self.canvas.resizable = False
-        self.moving, self.background = [], None
-        self.canvas.mpl_connect("draw_event", self._kept)
-
-    def animate(self, artists):
-        """Mark ``artists`` as the moving ones: left out of the background, drawn at every refresh."""
-        for artist in self.moving:
-            artist.set_animated(False)
-        self.moving = list(artists)
-        for artist in self.moving:
-            artist.set_animated(True)
-        self.background = None
-
-    def _kept(self, _event):
-        """After a full draw: keep the background, and draw the moving artists over it."""
-        self.background = self.canvas.copy_from_bbox(self.figure.bbox)
-        self._draw_moving()
-
-    def _draw_moving(self):
-        for artist in self.moving:
-            (artist.axes or self.figure).draw_artist(artist)
-
-    def refresh(self, full=False):
-        """Show the moved artists: only them over the kept background, or everything with ``full``."""
-        if full or self.background is None:
-            self.canvas.draw_idle()
-            return
-        self.canvas.restore_region(self.background)
-        self._draw_moving()
-        self.canvas.blit(self.figure.bbox)
+    _esm = Path(__file__).with_name("live_view.js")
+    scene = traitlets.Dict().tag(sync=True)
+    controls = traitlets.List().tag(sync=True, **w.widget_serialization)
+    figure = traitlets.Dict().tag(sync=True)
 
 
-def _view(arm, live):
-    """The axes of an arm's live view: 2-D for a planar arm, 3-D otherwise."""
-    return plot.axes(2 if arm.planar else 3, fig=live.figure)
-
-
-def _assemble(controls, numbers, live, update):
-    """Wire the controls to ``update``, run it once, and lay out: controls and numbers above the figure."""
+def _assemble(controls, numbers, view, update):
+    """Wire the controls to ``update`` (:func:`_coalesced`), run it once, and lay out: controls and numbers above
+    the view."""
+    redraw = _coalesced(update)
     for c in controls:
-        c.observe(update, names="value")
+        c.observe(redraw, names="value")
     update()
-    return w.VBox([w.HBox([w.VBox(controls), numbers]), live.canvas])
+    return w.VBox([w.HBox([w.VBox(controls), numbers]), view])
+
+
+def _coalesced(update):
+    """``update`` for a control's change: at once when a cell or a test sets the control, and just after the
+    kernel's reply when the browser does (a slider dragged). ipywidgets sends a dragged slider's next value only
+    when the kernel has said it is idle; so the kernel says so at once, the next value travels while this one is
+    handled, and the values that arrived meanwhile make one update, the last one."""
+    pending = []
+
+    def run():
+        pending.clear()
+        update()
+
+    def changed(_change=None):
+        loop = _browser_message_loop()
+        if loop is None:
+            update()
+        elif not pending:
+            pending.append(loop.call_soon(run))
+
+    return changed
+
+
+def _browser_message_loop():
+    """The kernel's event loop while it handles a message from the browser (a comm message), else None."""
+    kernel = getattr(get_ipython(), "kernel", None)
+    if kernel is None or not hasattr(kernel, "get_parent"):
+        return None
+    if kernel.get_parent("shell").get("header", {}).get("msg_type") != "comm_msg":
+        return None
+    try:
+        return asyncio.get_running_loop()
+    except RuntimeError:
+        return None
 
 
 def _pose(kin, q):
@@ -152,8 +161,12 @@ def _pose(kin, q):
     return np.vstack([T, [0.0, 0.0, 0.0, 1.0]]), J
 
 
-def arm_sliders(arm, q0=None, frames=True):
+def arm_sliders(arm, q0=None, frames=True, workspace=0):
     """One slider per joint of ``arm``: the arm moves while a slider is dragged, and T_e^b(q) is printed.
+
+    The drawing is made in the browser from the arm's generated kinematics, so it follows the slider at the
+    display's rate; the printed T_e comes from the kernel, a moment later. A 3-D view turns with the mouse (left
+    button), zooms with the wheel, and a double click puts the first view back.
 
     Parameters
     ----------
@@ -162,32 +175,33 @@ def arm_sliders(arm, q0=None, frames=True):
         The first configuration (clipped to the slider ranges); zeros by default.
     frames : bool
         Draw the DH frames.
+    workspace : int
+        Also draw that many sampled end-effector positions (the workspace as a faint cloud, to turn with the
+        mouse); none by default.
 
     Returns
     -------
     ipywidgets.VBox
-        ``children[0]``: the sliders and the numbers (HTML); ``children[1]``: the figure's canvas.
+        ``children[0]``: the sliders and the numbers (HTML); ``children[1]``: the view.
     """
     sliders, numbers = _joint_sliders(arm, q0)
     frames = flag(frames, "frames")
-    kin, live = arm.compiled(), _LiveFigure()
-    ax = _view(arm, live)
-    drawing = plot.ArmDrawing(arm, ax, [s.value for s in sliders], frames=frames, limits=True)
-    ax.set_title(arm.title, fontsize=10)
-    live.animate(drawing.artists)
+    kin = arm.compiled()
+    view = _BrowserView(scene=plot.arm_scene(arm, [s.value for s in sliders], frames, workspace=workspace),
+                        controls=sliders)
 
     def update(*_):
-        q = np.array([s.value for s in sliders])
-        numbers.value = _matrix_html(_pose(kin, q)[0], "T_e(q)")
-        drawing.update(q)
-        live.refresh()
+        numbers.value = _matrix_html(_pose(kin, np.array([s.value for s in sliders]))[0], "T_e(q)")
 
-    return _assemble(sliders, numbers, live, update)
+    return _assemble(sliders, numbers, view, update)
 
 
 def jacobian_explorer(arm, q0=None, task=None, scale=0.3, force=False):
     """Joint sliders showing the arm with its velocity ellipse (and the force ellipse with ``force=True``), and
     J(q), σ(J), w(q) and any singularity, live while a slider is dragged.
+
+    The drawing (arm and ellipses, from the generated J) is made in the browser, at the display's rate; J, σ(J),
+    w and the singularities are printed by the kernel (:mod:`robmod.differential`), a moment later.
 
     Parameters
     ----------
@@ -208,42 +222,45 @@ def jacobian_explorer(arm, q0=None, task=None, scale=0.3, force=False):
     task = task or dk.task_of(arm)
     scale = number(scale, "scale", positive=True)
     flag(force, "force")
-    rows = "planar_position" if arm.planar else "position"
     sliders, numbers = _joint_sliders(arm, q0)
-    kin, live = arm.compiled(), _LiveFigure()
-    ax = _view(arm, live)
-    q = np.array([s.value for s in sliders])
-    drawing = plot.ArmDrawing(arm, ax, q, limits=True)
-    T, J = _pose(kin, q)
-    kinds = [("velocity", "tab:purple", False)] + ([("force", "tab:green", True)] if force else [])
-    ellipses = [(plot.EllipseDrawing(ax, T[:3, 3], *plot.ellipse_axes(arm, dk.task_jacobian(J, rows), scale, dual),
-                                     color=color, label=name), dual) for name, color, dual in kinds]
-    ax.set_title(f"{arm.title}: {'velocity and force ellipses' if force else 'velocity ellipse'} (×{scale})",
-                 fontsize=10)
-    legend = [ax.legend(fontsize=8, loc="upper right")] if force else []  # drawn over the moving ellipses
-    live.animate([*drawing.artists, *(a for e, _ in ellipses for a in e.artists), *legend])
+    kin = arm.compiled()
+    title = f"{arm.title}: {'velocity and force ellipses' if force else 'velocity ellipse'} (×{scale})"
+    scene = plot.arm_scene(arm, [s.value for s in sliders], frames=False, title=title)
+    kinds = [("velocity", "#9467bd", False)] + ([("force", "#2ca02c", True)] if force else [])  # tab:purple, green
+    scene["ellipses"] = [{"name": name, "color": color, "force": dual, "scale": scale, "cap": 10 * (arm.reach() or 1.0)}
+                         for name, color, dual in kinds]
+    view = _BrowserView(scene=scene, controls=sliders)
 
     def update(*_):
         q = np.array([s.value for s in sliders])
-        T, J = _pose(kin, q)
-        Jt = dk.task_jacobian(J, task)
+        Jt = dk.task_jacobian(_pose(kin, q)[1], task)
         kinds = dk.singularities(arm, q, tol=1e-3)
         numbers.value = (_matrix_html(Jt, f"J ({task} rows)") + _matrix_html(dk.singular_values(Jt), "σ(J)")
                          + f"<b>w = √det(J Jᵀ) = {dk.manipulability(Jt):.4f}</b><br>"
                          + (f"<b style='color:#b00'>singular: {', '.join(kinds)}</b>" if kinds else ""))
-        drawing.update(q)
-        for ellipse, dual in ellipses:
-            ellipse.update(T[:3, 3], *plot.ellipse_axes(arm, dk.task_jacobian(J, rows), scale, dual))
-        live.refresh()
 
-    return _assemble(sliders, numbers, live, update)
+    return _assemble(sliders, numbers, view, update)
 
 
 _REPRESENTATIONS = {"ZYZ Euler": ori.euler_zyz_to_rot, "RPY": ori.rpy_to_rot}
 
 
+def _rotation_script():
+    """The body of a JavaScript function of [representation, φ, ϑ, ψ] returning ``{R}``: ZYZ Euler angles,
+    R_z(φ) R_y(ϑ) R_z(ψ), eq. (2.18), or RPY, R_z(φ) R_y(ϑ) R_x(ψ), eq. (2.21), generated by sympy."""
+    a, b, c = sp.symbols("a b c", real=True)
+    R = {"ZYZ Euler": symbolic.rotz(a) * symbolic.roty(b) * symbolic.rotz(c),
+         "RPY": symbolic.rotz(a) * symbolic.roty(b) * symbolic.rotx(c)}
+    entries = {name: "[" + ", ".join(sp.printing.jscode(x) for x in M) + "]" for name, M in R.items()}
+    return (f"const [representation, a, b, c] = values;\n"
+            f"return {{R: representation === 'RPY' ? {entries['RPY']} : {entries['ZYZ Euler']}}};")
+
+
 def rotation_explorer(angles=(0.5, 0.6, -0.3), representation="ZYZ Euler"):
     """Three angle sliders (ZYZ or RPY) turning a frame live, with R, ZYZ, RPY, angle/axis and the quaternion.
+
+    The frame is drawn in the browser, at the display's rate (it turns and zooms with the mouse too); the
+    numbers are printed by the kernel (:mod:`robmod.orientation`), a moment later.
 
     Parameters
     ----------
@@ -260,10 +277,8 @@ def rotation_explorer(angles=(0.5, 0.6, -0.3), representation="ZYZ Euler"):
     choice(representation, tuple(_REPRESENTATIONS), "representation")
     pick = w.Dropdown(options=list(_REPRESENTATIONS), value=representation, description="angles")
     sliders = [_slider(name, a, -np.pi, np.pi, 0.01) for name, a in zip(("φ", "ϑ", "ψ"), angles, strict=True)]
-    numbers, live = w.HTML(), _LiveFigure()
-    ax = plot.axes(3, fig=live.figure)
-    drawing = plot.RotationDrawing(ax, _REPRESENTATIONS[representation](angles), label="")
-    live.animate(drawing.artists)
+    numbers = w.HTML()
+    view = _BrowserView(scene=plot.rotation_scene(_rotation_script()), controls=[pick, *sliders])
 
     def update(*_):
         R = _REPRESENTATIONS[pick.value]([s.value for s in sliders])
@@ -275,10 +290,8 @@ def rotation_explorer(angles=(0.5, 0.6, -0.3), representation="ZYZ Euler"):
             _matrix_html(R, "R"), _matrix_html(zyz, "ZYZ [φ, ϑ, ψ]"), _matrix_html(rpy, "RPY [φ, ϑ, ψ]"),
             _matrix_html(np.r_[theta, r], "angle/axis [ϑ, r]"), _matrix_html(ori.rot_to_quat(R), "quaternion [η, ε]"),
         ])
-        drawing.update(R)
-        live.refresh()
 
-    return _assemble([pick, *sliders], numbers, live, update)
+    return _assemble([pick, *sliders], numbers, view, update)
 
 
 def _gain_control(name, spec):
@@ -294,10 +307,8 @@ def _gain_control(name, spec):
     value, lo, hi = (float(v) for v in triple)
     if not lo <= value <= hi or lo == hi:
         raise ValueError(f"{expected}; got {spec!r:.60}")
-    common = dict(description=name, continuous_update=True, readout_format=".4g", layout=w.Layout(width="320px"))
-    if lo > 0 and hi / lo >= 100:
-        return w.FloatLogSlider(value=value, base=10, min=math.log10(lo), max=math.log10(hi), step=0.02, **common)
-    return w.FloatSlider(value=value, min=lo, max=hi, step=(hi - lo) / 200, **common)
+    log = lo > 0 and hi / lo >= 100
+    return _slider(name, value, lo, hi, 0.02 if log else (hi - lo) / 200, ".4g", log)
 
 
 def _title(values, res):
@@ -306,7 +317,7 @@ def _title(values, res):
     return f"{gains}: max ‖e_P‖ = {res.position_error.max():.3e} m"
 
 
-def clik_gains(arm, run, gains, **report):
+def clik_gains(arm, run, gains, **report_options):
     """Sliders for the gains of a CLIK run: every move calls ``run(**gains)`` again and redraws its report
     (:class:`robmod.plot.ClikReport`: the arm along the path, q, q̇, ‖e_P‖, |e_O| or w) while a slider is dragged.
 
@@ -319,7 +330,7 @@ def clik_gains(arm, run, gains, **report):
         A ``SingularityError`` or ``ValueError`` it raises is shown above the figure, and the last run stays.
     gains : dict
         Name → (value, min, max) for a slider, or any ipywidgets control (e.g. a Dropdown of objectives).
-    **report
+    **report_options
         Passed to :class:`robmod.plot.ClikReport` (``w_unit``, ``obstacle``, ``log_errors``).
 
     Returns
@@ -339,15 +350,10 @@ def clik_gains(arm, run, gains, **report):
         raise TypeError(f"gains must be a dict of name → (value, min, max) or an ipywidgets control; got "
                         f"{describe(gains)}")
     controls = {name: _gain_control(name, spec) for name, spec in gains.items()}
-    message, live = w.HTML(), _LiveFigure(figsize=(11.5, 5.4))
+    size = (11.5, 5.4)
+    message = w.HTML()
+    view = _BrowserView(scene={"figure": True, "width": size[0] * plot.SCREEN_DPI, "height": size[1] * plot.SCREEN_DPI})
     shown = {}
-
-    def build(res, values):
-        live.figure.clear()
-        shown["report"] = plot.ClikReport(res, arm, title=_title(values, res), fig=live.figure, points=600, **report)
-        shown["kind"] = (res.task, res.w is None, res.q.shape)
-        live.animate(shown["report"].artists)
-        live.refresh(full=True)
 
     def update(*_):
         values = {name: c.value for name, c in controls.items()}
@@ -356,13 +362,16 @@ def clik_gains(arm, run, gains, **report):
         except (SingularityError, ValueError) as err:
             message.value = f"<span style='color:#b00'>{html.escape(str(err))}</span>"
             return
-        message.value = ""
-        if shown.get("kind") != (res.task, res.w is None, res.q.shape):
-            build(res, values)  # another task or objective: other panels
-        else:
-            live.refresh(full=shown["report"].update(res, title=_title(values, res)))
+        message.value = f"<b>{html.escape(_title(values, res))}</b>"
+        if shown.get("kind") == (res.task, res.w is None, res.q.shape):
+            shown["report"].update(res)
+        else:  # the first run, or another task or objective: other panels
+            figure = Figure(figsize=size, dpi=plot.SCREEN_DPI)  # laid out, never drawn: the browser draws it
+            shown["report"] = plot.ClikReport(res, arm, fig=figure, points=300, **report_options)
+            shown["kind"] = (res.task, res.w is None, res.q.shape)
+        view.figure = plot.figure_scene(shown["report"].fig)
 
-    return _assemble(list(controls.values()), message, live, update)
+    return _assemble(list(controls.values()), message, view, update)
 
 
 def _show_in(out, draw, *args, **kwargs):
