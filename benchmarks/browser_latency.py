@@ -62,30 +62,32 @@ VIEWS = {  # name → the cell that shows it
                                       "'K_O': (100.0, 10.0, 5000.0)})",
     "for comparison: drawn in the kernel": "W.VBox([s3, widgets.interactive_output(draw_three, {'q1': s3})])",
 }
-# Every frame a view draws, in the page's clock: robmod's views count their frames in the canvas's data-frames
-# attribute; drawImage on a canvas and a new src on an img catch other drawings (an ipympl canvas, an image).
+# Every frame a view draws, in the page's clock, with the notebook cell it was drawn in (taken at once: an image
+# that the next frame replaces leaves the page): robmod's views count their frames in the canvas's data-frames
+# attribute; drawImage on a canvas and a new img or src catch other drawings (an ipympl canvas, an inline figure).
 INSTRUMENT = """
 window.__frames = [];
+const frame = (el, t) => window.__frames.push([el.closest ? el.closest('.jp-Cell') : null, t]);
 window.__key = 0;
 document.addEventListener('keydown', () => { window.__key = performance.now(); }, true);
 const drawImage = CanvasRenderingContext2D.prototype.drawImage;
 CanvasRenderingContext2D.prototype.drawImage = function (...args) {
-  if (this.canvas.isConnected) window.__frames.push([this.canvas, performance.now()]);
+  if (this.canvas.isConnected) frame(this.canvas, performance.now());
   return drawImage.apply(this, args);
 };
 new MutationObserver((records) => {
   const now = performance.now();
   for (const r of records) {
-    if (r.type === 'attributes') window.__frames.push([r.target, now]);
+    if (r.type === 'attributes') frame(r.target, now);
     for (const n of r.addedNodes || []) {
-      if (n.tagName === 'IMG') window.__frames.push([n, now]);
-      else if (n.querySelectorAll) for (const img of n.querySelectorAll('img')) window.__frames.push([img, now]);
+      if (n.tagName === 'IMG') frame(n, now);
+      else if (n.querySelectorAll) for (const img of n.querySelectorAll('img')) frame(img, now);
     }
   }
 }).observe(document, {attributes: true, attributeFilter: ['src', 'data-frames'], childList: true, subtree: true});
 """
 NEXT_FRAME = """([cell, since]) => {
-  const f = window.__frames.find(([el, t]) => t > since && cell.contains(el));
+  const f = window.__frames.find(([c, t]) => t > since && c === cell);
   return f ? f[1] : null;
 }"""
 
@@ -154,8 +156,8 @@ def drag_rate(page, cell, seconds=2.0):
     page.mouse.down()
     start, end, moves = page.evaluate(DRAG, [x0, y, box["width"], seconds])
     page.mouse.up()
-    frames = page.evaluate("([cell, a, b]) => window.__frames.filter(([el, t]) => t > a && t < b"
-                           " && cell.contains(el)).length", [cell.element_handle(), start, end])
+    frames = page.evaluate("([cell, a, b]) => window.__frames.filter(([c, t]) => t > a && t < b && c === cell)"
+                           ".length", [cell.element_handle(), start, end])
     return 1000 * frames / (end - start), 1000 * moves / (end - start)
 
 

@@ -8,6 +8,7 @@ Skipped, with the reason, where Chromium (Debian's ``chromium``) or Playwright i
 import shutil
 import time
 from pathlib import Path
+from urllib.parse import urlparse
 
 import numpy as np
 import pytest
@@ -38,9 +39,20 @@ def lab(tmp_path):
 
 
 def test_a_slider_moves_the_arm_and_updates_the_pose(lab, tmp_path):
+    off_machine = []
+
+    def only_loopback(route):  # the views work offline: nothing is fetched from off this machine (no CDN)
+        url = route.request.url
+        if url.startswith(("data:", "blob:")) or (urlparse(url).hostname or "") in ("127.0.0.1", "localhost"):
+            route.continue_()
+        else:
+            off_machine.append(url)
+            route.abort()
+
     with sync_api.sync_playwright() as p:
         browser = p.chromium.launch(executable_path=CHROMIUM, args=FLAGS)
         page = browser.new_page(viewport={"width": 1400, "height": 1000})
+        page.route("**/*", only_loopback)
         page.goto(lab)
         page.wait_for_selector(".jp-Notebook", timeout=120_000)
         page.get_by_text("Kernel status: Idle").first.wait_for(state="attached", timeout=120_000)  # the kernel is up
@@ -66,6 +78,7 @@ def test_a_slider_moves_the_arm_and_updates_the_pose(lab, tmp_path):
         browser.close()
     assert after_text != before_text, "the printed pose did not change when the slider moved"
     assert after_png != before_png, "the figure was not redrawn when the slider moved"
+    assert not off_machine, f"the page fetched from off the machine: {off_machine[:3]}"
 
 
 @pytest.fixture(scope="module")

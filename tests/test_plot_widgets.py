@@ -83,6 +83,30 @@ def test_live_views_are_drawn_in_the_browser_from_the_arms_generated_kinematics(
     assert rotation.scene["rotation"] and len(rotation.controls) == 4  # the representation and three angles
 
 
+def test_a_sliders_first_value_is_on_its_grid_so_the_browser_keeps_it():
+    box = widgets.arm_sliders(robots.load("two_link_planar"), q0=[0.3, 0.0])  # q2 = 0 on a joint from −π
+    for s, v in zip(box.children[0].children[0].children, [0.3, 0.0], strict=True):
+        k = (s.value - s.min) / s.step
+        assert s.value == v and abs(k - round(k)) < 1e-9 and s.min == -np.pi and s.max == np.pi
+        assert abs(s.step - 0.01) < 1e-4
+    from robmod import clik, trajectory as traj
+    arm = robots.load("two_link_planar")
+    ref = traj.segment([1.2, 0.5], [0.8, 1.0], traj.sinusoidal(L=1.0, T=1.0))
+    box = widgets.clik_gains(arm, lambda K: clik.simulate(arm, ref, [0.1, 1.4], "inverse", "planar_position", K=K,
+                                                          T=0.2, dt=2e-3), {"K": (500.0, 10.0, 5000.0)})
+    log = box.children[0].children[0].children[0]  # a log slider: 500 on its grid of log10
+    k = (np.log10(log.value) - log.min) / log.step
+    assert log.value == 500.0 and abs(k - round(k)) < 1e-9
+
+
+def test_the_workspace_cloud_is_sampled_in_the_joint_ranges():
+    arm = robots.load("anthropomorphic")
+    cloud = np.array(widgets.arm_sliders(arm, workspace=200).children[1].scene["cloud"])
+    assert cloud.shape == (200, 3)
+    assert np.allclose(cloud, arm.fkine(arm.random_q(200, seed=0))[:, :3, 3], atol=1e-4)
+    assert widgets.arm_sliders(arm).children[1].scene["cloud"] == []
+
+
 def test_the_script_is_the_kinematics_tape_in_javascript():
     arm = robots.load("stanford")
     script = arm.compiled().script

@@ -83,8 +83,8 @@ function camera(scene, state, box) {
   return { k, half, box, project: (p) => [mid[0] + k * dot(right, p), mid[1] - k * dot(up, p), dot(toward, p)] };
 }
 
-function niceStep(span) {
-  const raw = span / 4, unit = Math.pow(10, Math.floor(Math.log10(raw)));
+function niceStep(span) {  // 3 to 6 ticks over the span, as matplotlib's MaxNLocator
+  const raw = span / 5, unit = Math.pow(10, Math.floor(Math.log10(raw)));
   return [1, 2, 2.5, 5, 10].map((m) => m * unit).find((s) => s >= raw);
 }
 
@@ -94,7 +94,7 @@ function ticks(lo, hi) {
   return out;
 }
 
-const label = (v) => String(+v.toFixed(3));
+const label = (v) => String(+v.toFixed(3)).replace("-", "\u2212");  // a true minus sign, as matplotlib's
 
 // --- drawing ---------------------------------------------------------------------------------------------------
 
@@ -119,9 +119,9 @@ function dots(ctx, cam, points, fill, edge, radius) {
   ctx.restore();
 }
 
-function text(ctx, cam, p, s, color, dx = 4, dy = -4, size = 11) {
+function text(ctx, cam, p, s, color, dx = 4, dy = -4, size = 11, align = "start", base = "alphabetic") {
   const [x, y] = cam.project(p);
-  ctx.save(); ctx.fillStyle = color; ctx.font = `${size}px sans-serif`; ctx.fillText(s, x + dx, y + dy); ctx.restore();
+  ctx.save(); ctx.fillStyle = color; ctx.font = `${size}px sans-serif`; ctx.textAlign = align; ctx.textBaseline = base; ctx.fillText(s, x + dx, y + dy); ctx.restore();
 }
 
 const add = (p, v, s = 1) => [p[0] + s * v[0], p[1] + s * v[1], p[2] + s * v[2]];
@@ -136,29 +136,43 @@ function drawAxes(ctx, cam, scene) {
   if (scene.dim === 2) {
     const [x0, y0] = cam.project([cx - h, cy + h, 0]), [x1, y1] = cam.project([cx + h, cy - h, 0]);
     ctx.strokeStyle = "#333333"; ctx.strokeRect(x0, y0, x1 - x0, y1 - y0);
-    for (const v of ticks(cx - h, cx + h)) { const [x] = cam.project([v, cy - h, 0]); ctx.fillText(label(v), x - 8, y1 + 14); ctx.beginPath(); ctx.moveTo(x, y1); ctx.lineTo(x, y1 - 4); ctx.stroke(); }
-    for (const v of ticks(cy - h, cy + h)) { const [, y] = cam.project([cx - h, v, 0]); ctx.fillText(label(v), x0 - 34, y + 3); ctx.beginPath(); ctx.moveTo(x0, y); ctx.lineTo(x0 + 4, y); ctx.stroke(); }
-    ctx.fillText("x" + unit, (x0 + x1) / 2 - 12, y1 + 30);
-    ctx.save(); ctx.translate(x0 - 42, (y0 + y1) / 2 + 12); ctx.rotate(-Math.PI / 2); ctx.fillText("y" + unit, 0, 0); ctx.restore();
+    ctx.textAlign = "center";  // each tick's label centred below its tick, or right-aligned left of it
+    for (const v of ticks(cx - h, cx + h)) { const [x] = cam.project([v, cy - h, 0]); ctx.fillText(label(v), x, y1 + 14); ctx.beginPath(); ctx.moveTo(x, y1); ctx.lineTo(x, y1 - 4); ctx.stroke(); }
+    ctx.fillText("x" + unit, (x0 + x1) / 2, y1 + 30);
+    ctx.save(); ctx.translate(x0 - 42, (y0 + y1) / 2); ctx.rotate(-Math.PI / 2); ctx.fillText("y" + unit, 0, 0); ctx.restore();
+    ctx.textAlign = "right";
+    for (const v of ticks(cy - h, cy + h)) { const [, y] = cam.project([cx - h, v, 0]); ctx.fillText(label(v), x0 - 4, y + 3); ctx.beginPath(); ctx.moveTo(x0, y); ctx.lineTo(x0 + 4, y); ctx.stroke(); }
   } else {
     const z = cz - h, xs = ticks(cx - h, cx + h), ys = ticks(cy - h, cy + h);
     for (const v of xs) polyline(ctx, cam, [[v, cy - h, z], [v, cy + h, z]], { color: "#dddddd" });
     for (const v of ys) polyline(ctx, cam, [[cx - h, v, z], [cx + h, v, z]], { color: "#dddddd" });
-    for (const v of xs) text(ctx, cam, [v, cy - h, z], label(v), "#555555", -8, 14, 9);
-    for (const v of ys) text(ctx, cam, [cx + h, v, z], label(v), "#555555", 4, 10, 9);
-    for (const v of ticks(cz - h, cz + h)) text(ctx, cam, [cx - h, cy - h, v], label(v), "#555555", -30, 3, 9);
-    polyline(ctx, cam, [[cx - h, cy - h, z], [cx - h, cy - h, cz + h]], { color: "#bbbbbb" });
-    text(ctx, cam, [cx, cy - h, z], "x" + unit, "#333333", -10, 30);
-    text(ctx, cam, [cx + h, cy, z], "y" + unit, "#333333", 12, 26);
-    text(ctx, cam, [cx - h, cy - h, cz + h], "z" + unit, "#333333", -10, -8);
+    // as the view turns, x and y are named on the floor's front edges, and z on its leftmost corner (as matplotlib)
+    const nearer = (a, b) => (cam.project(a)[2] >= cam.project(b)[2] ? 1 : -1);
+    const ey = cy + h * nearer([cx, cy + h, z], [cx, cy - h, z]), ex = cx + h * nearer([cx + h, cy, z], [cx - h, cy, z]);
+    const corners = [[cx - h, cy - h], [cx - h, cy + h], [cx + h, cy - h], [cx + h, cy + h]];
+    const [zx, zy] = corners.reduce((a, b) => (cam.project([...b, z])[0] < cam.project([...a, z])[0] ? b : a));
+    const [fx, fy] = cam.project([cx, cy, z]);
+    const outward = (a, b) => {  // the unit normal of the edge a–b on the screen, away from the floor's middle
+      const [ax, ay] = cam.project(a), [bx, by] = cam.project(b), n = Math.hypot(bx - ax, by - ay) || 1;
+      const [nx, ny] = [-(by - ay) / n, (bx - ax) / n], side = nx * ((ax + bx) / 2 - fx) + ny * ((ay + by) / 2 - fy);
+      return side < 0 ? [-nx, -ny] : [nx, ny];
+    };
+    const [ux, uy] = outward([cx - h, ey, z], [cx + h, ey, z]), [vx, vy] = outward([ex, cy - h, z], [ex, cy + h, z]);
+    for (const v of xs) text(ctx, cam, [v, ey, z], label(v), "#555555", 12 * ux, 12 * uy, 9, "center", "middle");
+    for (const v of ys) text(ctx, cam, [ex, v, z], label(v), "#555555", 12 * vx, 12 * vy, 9, "center", "middle");
+    for (const v of ticks(cz - h, cz + h)) text(ctx, cam, [zx, zy, v], label(v), "#555555", -8, 0, 9, "right", "middle");
+    polyline(ctx, cam, [[zx, zy, z], [zx, zy, cz + h]], { color: "#bbbbbb" });
+    text(ctx, cam, [cx, ey, z], "x" + unit, "#333333", 28 * ux, 28 * uy, 11, "center", "middle");
+    text(ctx, cam, [ex, cy, z], "y" + unit, "#333333", 28 * vx, 28 * vy, 11, "center", "middle");
+    text(ctx, cam, [zx, zy, cz + h], "z" + unit, "#333333", 0, -10, 11, "center");
   }
   ctx.restore();
 }
 
-/** Frames as arrows (x red, y green, z blue; no z in 2-D), each label beside its origin, away from its axes. */
+/** Frames as arrows (x red, y green, z blue; no z in 2-D), each label beside its origin (frameLabels). */
 function drawFrames(ctx, cam, scene, frames, scale, labels, alpha, width) {
   const shown = scene.dim === 2 ? [0, 1] : [0, 1, 2];
-  frames.forEach((T, i) => {
+  frames.forEach((T) => {
     const o = origin(T), [ox, oy] = cam.project(o);
     for (const j of shown) {
       const tip = add(o, column(T, j), scale), [tx, ty] = cam.project(tip);
@@ -170,16 +184,41 @@ function drawFrames(ctx, cam, scene, frames, scale, labels, alpha, width) {
       ctx.moveTo(tx - h * (ux * 0.9 - uy * 0.45), ty - h * (uy * 0.9 + ux * 0.45)); ctx.lineTo(tx, ty);
       ctx.lineTo(tx - h * (ux * 0.9 + uy * 0.45), ty - h * (uy * 0.9 - ux * 0.45)); ctx.stroke(); ctx.restore();
     }
-    if (!labels[i]) return;
-    let away = [0, 1, 2].map((k) => -shown.reduce((acc, j) => acc + column(T, j)[k], 0));
-    const norm = Math.hypot(...away) || 1;
-    away = away.map((v) => v / norm);
-    const [lx, ly] = cam.project(add(o, away, 0.4 * scale));
-    ctx.save(); ctx.font = "10px sans-serif"; ctx.textAlign = "center"; ctx.textBaseline = "middle";
-    const w = ctx.measureText(labels[i]).width + 4;
-    ctx.globalAlpha = 0.75; ctx.fillStyle = "#ffffff"; ctx.fillRect(lx - w / 2, ly - 7, w, 14);
-    ctx.globalAlpha = alpha; ctx.fillStyle = "#222222"; ctx.fillText(labels[i], lx, ly); ctx.restore();
   });
+  frameLabels(ctx, cam, frames, labels, shown, alpha);
+}
+
+/** Each frame's label on the screen, 6 px clear of its origin, in the direction away from its axes (as seen);
+ *  a label that would cover one already placed turns about its origin, 45° at a time, to the first free place. */
+function frameLabels(ctx, cam, frames, labels, shown, alpha) {
+  const placed = [], H = 14;
+  ctx.save(); ctx.font = "10px sans-serif"; ctx.textAlign = "center"; ctx.textBaseline = "middle";
+  frames.forEach((T, i) => {
+    if (!labels[i]) return;
+    const o = origin(T), [ox, oy] = cam.project(o), w = ctx.measureText(labels[i]).width + 4;
+    const [ax, ay] = cam.project(add(o, [0, 1, 2].map((k) => -shown.reduce((acc, j) => acc + column(T, j)[k], 0))));
+    const start = Math.hypot(ax - ox, ay - oy) > 1 ? Math.atan2(ay - oy, ax - ox) : (3 * Math.PI) / 4;  // end on: lower left
+    const at = (angle) => {  // the label's centre, its box 6 px from the origin along `angle`
+      const c = Math.cos(angle), s = Math.sin(angle), r = 6 + Math.min(Math.abs(w / 2 / (c || 1e-9)), Math.abs(H / 2 / (s || 1e-9)));
+      return [ox + r * c, oy + r * s];
+    };
+    const free = ([x, y]) => placed.every(([px, py, pw]) => Math.abs(x - px) >= (w + pw) / 2 || Math.abs(y - py) >= H);
+    const turns = [0, 1, -1, 2, -2, 3, -3, 4].map((k) => at(start + (k * Math.PI) / 4));
+    const [lx, ly] = turns.find(free) ?? turns[0];
+    placed.push([lx, ly, w]);
+    ctx.globalAlpha = 0.75 * alpha; ctx.fillStyle = "#ffffff"; ctx.fillRect(lx - w / 2, ly - H / 2, w, H);
+    ctx.globalAlpha = alpha; ctx.fillStyle = "#222222"; ctx.fillText(labels[i], lx, ly);
+  });
+  ctx.restore();
+}
+
+/** The sampled workspace: end-effector positions as faint dots, the nearer ones darker (depth, in 3-D). */
+function drawCloud(ctx, cam, points) {
+  const projected = points.map((p) => cam.project(p)), depths = projected.map((p) => p[2]);
+  const near = Math.max(...depths), far = Math.min(...depths), span = near - far || 1;
+  ctx.save(); ctx.fillStyle = "#1f77b4";
+  for (const [x, y, d] of projected) { ctx.globalAlpha = 0.12 + 0.3 * (d - far) / span; ctx.fillRect(x - 1, y - 1, 2, 2); }
+  ctx.restore();
 }
 
 function drawArm(ctx, cam, scene, kin) {
@@ -202,9 +241,9 @@ function drawArm(ctx, cam, scene, kin) {
     ctx.fillStyle = "#000000"; ctx.fillRect(x - 5, y - 5, 10, 10);
   }
   polyline(ctx, cam, body, { color: COLORS.link, width: 4 });
-  dots(ctx, cam, frames.map(origin), "#ffffff", COLORS.link, 3.5);
-  dots(ctx, cam, [origin(e)], COLORS.tip, COLORS.tip, 4);
   if (arm.frames) drawFrames(ctx, cam, scene, arm.tool ? [...frames, e] : frames, arm.frame_scale, arm.labels, 0.85, 1.2);
+  dots(ctx, cam, frames.map(origin), "#ffffff", COLORS.link, 3.5);  // joints and the tip last: nothing hides them
+  dots(ctx, cam, [origin(e)], COLORS.tip, COLORS.tip, 4);
 }
 
 function ellipsePoints(center, U, lengths, dim) {
@@ -223,29 +262,44 @@ function ellipsePoints(center, U, lengths, dim) {
 }
 
 function drawEllipses(ctx, cam, scene, kin) {
-  const rows = scene.dim === 2 ? [0, 1] : [0, 1, 2], center = origin(kin.T[scene.arm.n + 1]);
+  const rows = scene.dim === 2 ? [0, 1] : [0, 1, 2], center = origin(kin.T[scene.arm.n + 1]), drawn = [];
   for (const e of scene.ellipses) {
     const { U, lengths } = ellipseAxes(rows.map((r) => kin.J[r]), e.scale, e.force, e.cap);
     const { rings, axes } = ellipsePoints(center, U, lengths, scene.dim);
     for (const ring of rings) polyline(ctx, cam, ring, { color: e.color, width: scene.dim === 3 ? 0.6 : 1.5, alpha: scene.dim === 3 ? 0.36 : 0.8 });
     for (const a of axes) polyline(ctx, cam, a, { color: e.color, width: 0.8, alpha: 0.8 });
+    for (const ring of rings) drawn.push(...ring.map(cam.project));
   }
-  if (scene.ellipses.length > 1) {  // a legend, top right
-    ctx.save(); ctx.font = "11px sans-serif";
-    scene.ellipses.forEach((e, i) => {
-      const y = MARGIN.top + 14 + 16 * i, x = SIZE - MARGIN.right - 90;
-      ctx.strokeStyle = e.color; ctx.lineWidth = 2; ctx.beginPath(); ctx.moveTo(x, y - 4); ctx.lineTo(x + 18, y - 4); ctx.stroke();
-      ctx.fillStyle = "#222222"; ctx.fillText(e.name, x + 24, y);
-    });
-    ctx.restore();
-  }
+  return drawn;  // the ellipses' points on the canvas, for the legend's place
+}
+
+/** The ellipses' legend inside the axes, on a white ground, where it covers the fewest of the ellipses' points
+ *  (as matplotlib's loc="best"). */
+function ellipseLegend(ctx, scene, drawn) {
+  if (scene.ellipses.length < 2) return;
+  ctx.save(); ctx.font = "11px sans-serif";
+  const w = 86, h = 16 * scene.ellipses.length + 4, [left, top] = bestPlace(drawn, BOX, w, h), x = left + 6, y0 = top + 13;
+  ctx.globalAlpha = 0.8; ctx.fillStyle = "#ffffff"; ctx.strokeStyle = "#cccccc";
+  ctx.fillRect(left, top, w, h); ctx.strokeRect(left, top, w, h);
+  ctx.globalAlpha = 1;
+  scene.ellipses.forEach((e, i) => {
+    const y = y0 + 16 * i;
+    ctx.strokeStyle = e.color; ctx.lineWidth = 2; ctx.beginPath(); ctx.moveTo(x, y - 4); ctx.lineTo(x + 18, y - 4); ctx.stroke();
+    ctx.fillStyle = "#222222"; ctx.fillText(e.name, x + 24, y);
+  });
+  ctx.restore();
 }
 
 function drawRotation(ctx, cam, scene, kin) {
   const R = kin.R, T = [R[0], R[1], R[2], 0, R[3], R[4], R[5], 0, R[6], R[7], R[8], 0];
   drawFrames(ctx, cam, scene, [[1, 0, 0, 0, 0, 1, 0, 0, 0, 0, 1, 0]], 1, [], 0.25, 2);
-  drawFrames(ctx, cam, scene, [T], 1, [], 1, 2);
-  ["x'", "y'", "z'"].forEach((name, j) => text(ctx, cam, add([0, 0, 0], column(T, j), 1.12), name, "#222222", -4, 4, 12));
+  drawFrames(ctx, cam, scene, [T], 1, ["R"], 1, 2);  // labelled R, as plot.rotation labels it
+  const [ox, oy] = cam.project([0, 0, 0]);
+  ["x'", "y'", "z'"].forEach((name, j) => {  // each name 10 px past its arrow's tip, along the arrow as seen
+    const [tx, ty] = cam.project(column(T, j)), len = Math.hypot(tx - ox, ty - oy) || 1;
+    ctx.save(); ctx.fillStyle = "#222222"; ctx.font = "12px sans-serif"; ctx.textAlign = "center"; ctx.textBaseline = "middle";
+    ctx.fillText(name, tx + (10 * (tx - ox)) / len, ty + (10 * (ty - oy)) / len); ctx.restore();
+  });
 }
 
 // --- a figure of line plots (the CLIK report), sent by the kernel at every run (robmod.plot.figure_scene) -------
@@ -261,7 +315,7 @@ function logTicks(lo, hi) {
   return out.filter((_, i) => i % step === 0);
 }
 
-const expLabel = (v) => { const e = Math.round(Math.log10(v)); return e === 0 ? "1" : `1e${e}`; };
+const expLabel = (v) => { const e = Math.round(Math.log10(v)); return e === 0 ? "1" : `1e${e}`.replace("-", "\u2212"); };
 
 function plotPanel(ctx, panel, box) {
   const { xlim, ylim, log } = panel, [x0, x1] = xlim;
@@ -286,6 +340,7 @@ function plotPanel(ctx, panel, box) {
     ctx.globalAlpha = c[4]; ctx.fillStyle = c[3]; ctx.beginPath();
     ctx.ellipse(X(c[0]), Y(c[1]), (c[2] * box.width) / (x1 - x0), (c[2] * box.height) / (y1 - y0), 0, 0, 2 * Math.PI); ctx.fill();
   }
+  const drawn = [];  // the lines' points on the canvas, for the legend's place
   for (const line of panel.lines) {
     const pts = floats(line.points), d = line.dim;
     ctx.globalAlpha = line.alpha; ctx.strokeStyle = line.color; ctx.lineWidth = line.width; ctx.setLineDash(line.dash || []);
@@ -295,13 +350,15 @@ function plotPanel(ctx, panel, box) {
       for (let i = 0; i < pts.length; i += d) {
         const x = pts[i], y = pts[i + 1];
         if (!Number.isFinite(x) || !Number.isFinite(y) || (log && y <= 0)) { pen = false; continue; }
-        pen ? ctx.lineTo(X(x), Y(y)) : ctx.moveTo(X(x), Y(y)); pen = true;
+        if (pen) { ctx.lineTo(X(x), Y(y)); along(drawn, drawn[drawn.length - 1], [X(x), Y(y)]); } else { ctx.moveTo(X(x), Y(y)); drawn.push([X(x), Y(y)]); }
+        pen = true;
       }
       ctx.stroke();
     }
   }
   ctx.restore();
   ctx.save(); ctx.strokeStyle = "#333333"; ctx.strokeRect(box.left, box.top, box.width, box.height); ctx.restore();
+  return drawn;
 }
 
 function stickPanel(ctx, panel, box) {
@@ -327,15 +384,53 @@ function stickPanel(ctx, panel, box) {
   return square;
 }
 
-function legend(ctx, entries, x, y) {
-  ctx.save(); ctx.font = "10px sans-serif"; ctx.textAlign = "start";
-  const width = entries.reduce((acc, [name]) => acc + 24 + ctx.measureText(name).width, 0);
-  ctx.globalAlpha = 0.8; ctx.fillStyle = "#ffffff"; ctx.fillRect(x - 2, y - 10, width, 13); ctx.globalAlpha = 1;
-  for (const [name, color] of entries) {
-    ctx.strokeStyle = color; ctx.lineWidth = 2; ctx.beginPath(); ctx.moveTo(x, y - 3); ctx.lineTo(x + 14, y - 3); ctx.stroke();
-    ctx.fillStyle = "#222222"; ctx.fillText(name, x + 17, y); x += 24 + ctx.measureText(name).width;
+const ROW = 13;  // px between a legend's rows
+
+/** A legend's entries in rows no wider than maxWidth: [{x, row, name, color}], and its width and height. */
+function legendLayout(ctx, entries, maxWidth) {
+  ctx.save(); ctx.font = "10px sans-serif";
+  const items = [];
+  let x = 0, row = 0, width = 0;
+  for (const [name, color, dash, patch] of entries) {
+    const w = 24 + ctx.measureText(name).width;
+    if (x > 0 && x + w > maxWidth) { x = 0; row += 1; }
+    items.push({ x, row, name, color, dash, patch }); x += w; width = Math.max(width, x);
   }
   ctx.restore();
+  return { items, width: width - 4, height: (row + 1) * ROW };
+}
+
+/** A legend laid out by legendLayout, its top left corner at (left, top), on a white ground. */
+function legend(ctx, layout, left, top) {
+  if (!layout.items.length) return;
+  ctx.save(); ctx.font = "10px sans-serif"; ctx.textAlign = "start";
+  ctx.globalAlpha = 0.8; ctx.fillStyle = "#ffffff"; ctx.fillRect(left - 3, top - 1, layout.width + 6, layout.height + 2); ctx.globalAlpha = 1;
+  for (const { x, row, name, color, dash, patch } of layout.items) {  // a line in its dashes, or a patch's colour
+    const y = top + row * ROW + 10;
+    if (patch) { ctx.fillStyle = color; ctx.fillRect(left + x + 2, y - 8, 10, 9); }
+    else {
+      ctx.strokeStyle = color; ctx.lineWidth = 2; ctx.setLineDash(dash || []);
+      ctx.beginPath(); ctx.moveTo(left + x, y - 3); ctx.lineTo(left + x + 14, y - 3); ctx.stroke(); ctx.setLineDash([]);
+    }
+    ctx.fillStyle = "#222222"; ctx.fillText(name, left + x + 17, y);
+  }
+  ctx.restore();
+}
+
+/** The points every 5 px from a (already in `out`) to b, b included: a long straight line counts as much as a curve. */
+function along(out, a, b) {
+  const n = Math.min(100, Math.max(1, Math.ceil(Math.hypot(b[0] - a[0], b[1] - a[1]) / 5)));
+  for (let i = 1; i <= n; i++) out.push([a[0] + ((b[0] - a[0]) * i) / n, a[1] + ((b[1] - a[1]) * i) / n]);
+}
+
+/** Where a legend of size (w, h) covers the fewest of the panel's drawn points, as matplotlib's loc="best":
+ *  the corners first (upper right, upper left, lower left, lower right), then the middles of the sides. */
+function bestPlace(points, box, w, h) {
+  const pad = 4, L = box.left + pad, R = box.left + box.width - pad - w, T = box.top + pad, B = box.top + box.height - pad - h;
+  const M = box.top + (box.height - h) / 2, C = box.left + (box.width - w) / 2;
+  const places = [[R, T], [L, T], [L, B], [R, B], [R, M], [L, M], [C, B], [C, T]];
+  const covered = ([x, y]) => points.reduce((n, [px, py]) => n + (px >= x - 3 && px <= x + w + 3 && py >= y - 3 && py <= y + h + 3), 0);
+  return places.reduce((best, p) => (covered(p) < covered(best) ? p : best));
 }
 
 function drawFigure(ctx, figure) {
@@ -348,8 +443,13 @@ function drawFigure(ctx, figure) {
       continue;
     }
     const box = { left: panel.box[0] * W, top: (1 - panel.box[1] - panel.box[3]) * H, width: panel.box[2] * W, height: panel.box[3] * H };
-    if (panel.equal) { const square = stickPanel(ctx, panel, box); legend(ctx, panel.legend, square.left, square.top - 4); }
-    else { plotPanel(ctx, panel, box); legend(ctx, panel.legend, box.left + 4, box.top + 12); }
+    if (panel.equal) {  // the stick diagram's legend above it, in rows as wide as the panel (matplotlib: 2 columns)
+      const square = stickPanel(ctx, panel, box), layout = legendLayout(ctx, panel.legend, square.width);
+      legend(ctx, layout, square.left, square.top - 4 - layout.height);
+    } else {
+      const drawn = plotPanel(ctx, panel, box), layout = legendLayout(ctx, panel.legend, box.width - 8);
+      legend(ctx, layout, ...bestPlace(drawn, box, layout.width, layout.height));
+    }
   }
 }
 
@@ -384,9 +484,14 @@ function render({ model, el }) {
     } else {
       const cam = camera(scene, state, BOX), kin = kinematics(controls.map((m) => m.get("value")));
       drawAxes(ctx, cam, scene);
+      ctx.save();
+      if (scene.dim === 2) { ctx.beginPath(); ctx.rect(BOX.left, BOX.top, BOX.width, BOX.height); ctx.clip(); }  // as matplotlib clips to the axes
+      if (scene.cloud?.length) drawCloud(ctx, cam, scene.cloud);
       if (scene.arm) drawArm(ctx, cam, scene, kin);
-      if (scene.ellipses) drawEllipses(ctx, cam, scene, kin);
+      const drawn = scene.ellipses ? drawEllipses(ctx, cam, scene, kin) : [];
       if (scene.rotation) drawRotation(ctx, cam, scene, kin);
+      ctx.restore();
+      if (scene.ellipses) ellipseLegend(ctx, scene, drawn);
       ctx.fillStyle = "#222222"; ctx.font = "12px sans-serif"; ctx.textAlign = "center";
       ctx.fillText(scene.title, SIZE / 2, 18); ctx.textAlign = "start";
     }

@@ -1245,6 +1245,13 @@ def _line_scene(ax, line):
             "fill": mpl.colors.to_hex(line.get_markerfacecolor()) if marker else None}
 
 
+def _legend_entry(handle, text):
+    """[label, colour, dashes, is a patch] of one legend entry: a line's colour and dashes, or a patch's colour."""
+    if isinstance(handle, mpl.patches.Patch):
+        return [_plain(text.get_text()), mpl.colors.to_hex(handle.get_facecolor()), None, True]
+    return [_plain(text.get_text()), mpl.colors.to_hex(handle.get_color()), _dashes(handle), False]
+
+
 def figure_scene(fig):
     """What a browser view (:mod:`robmod.widgets`) draws of a matplotlib figure of lines: each axes' place, limits,
     log scale, view, labels (mathtext made plain), legend, texts and lines (:func:`_line_scene`), without drawing
@@ -1256,9 +1263,8 @@ def figure_scene(fig):
     for ax in fig.axes:
         three = _is_3d(ax)
         legend = ax.get_legend()
-        entries = [[_plain(text.get_text()), mpl.colors.to_hex(handle.get_color())]
-                   for handle, text in zip(legend.legend_handles, legend.get_texts(), strict=True)
-                   if hasattr(handle, "get_color")] if legend is not None else []
+        entries = [_legend_entry(handle, text) for handle, text in zip(legend.legend_handles, legend.get_texts(),
+                                                                         strict=True)] if legend is not None else []
         panel = {"box": [float(b) for b in ax.get_position().bounds], "dim": 3 if three else 2,
                  "title": _plain(ax.get_title()), "xlabel": _plain(ax.get_xlabel()), "ylabel": _plain(ax.get_ylabel()),
                  "xlim": [float(v) for v in ax.get_xlim()], "ylim": [float(v) for v in ax.get_ylim()],

@@ -74,12 +74,17 @@ class _DragLogSlider(w.FloatLogSlider):
 
 
 def _slider(description, value, lo, hi, step, readout=".3f", log=False):
-    """A slider that reports every step while it is dragged (in steps of log10 of the value with ``log``)."""
+    """A slider that reports every step while it is dragged (in steps of log10 of the value with ``log``), its
+    steps through ``value``: the browser's slider snaps to lo + k step, so a first value off that grid (q_2 = 0 on
+    a joint from −π) would move before anyone touched it."""
+    a, v, b = (math.log10(x) for x in (lo, value, hi)) if log else (float(lo), float(value), float(hi))
+    k = round((v - a) / step)
+    step = (v - a) / k if k > 0 else step
     common = dict(value=float(value), step=step, description=description, continuous_update=True,
                   readout_format=readout, layout=w.Layout(width="320px"))
     if log:
-        return _DragLogSlider(base=10, min=math.log10(lo), max=math.log10(hi), **common)
-    return _DragSlider(min=float(lo), max=float(hi), **common)
+        return _DragLogSlider(base=10, min=a, max=b, **common)
+    return _DragSlider(min=a, max=b, **common)
 
 
 def _one(x, n, name, what):
@@ -118,7 +123,7 @@ def _assemble(controls, numbers, view, update):
     for c in controls:
         c.observe(redraw, names="value")
     update()
-    return w.VBox([w.HBox([w.VBox(controls), numbers]), view])
+    return w.VBox([w.HBox([w.VBox(controls, layout=w.Layout(flex="0 0 auto")), numbers]), view])
 
 
 def _coalesced(update):
