@@ -35,6 +35,7 @@ def test_the_wheel_carries_every_robot_file():
     shipped = sorted(n.split("/")[-1].removesuffix(".toml") for n in names
                      if n.startswith("robmod/robot_files/") and n.endswith(".toml"))
     assert len(CATALOGUE) >= 11 and shipped == CATALOGUE
+    assert "robmod/live_view.js" in names, "the lecture views' browser module is not in the wheel"
     assert not [n for n in names if n.startswith(("data/", "lib/", "notebooks/", "tests/"))], "stray files in the wheel"
 
 
