@@ -43,6 +43,8 @@ SCREEN_DPI = 80
 #: Default 3-D view (elevation, azimuth) [deg]: from the front right and a little above, so that a vertical
 #: column, a horizontal upper arm and the forearm are all seen at an angle.
 VIEW = (22.0, -58.0)
+#: An arm's joint axes are drawn this many reaches past each joint, its frames' arrows this many reaches long.
+AXIS_LENGTH, FRAME_SCALE = 0.22, 0.12
 
 
 def _palette(png, colors=128):
@@ -303,7 +305,7 @@ class ArmDrawing:
     def __init__(self, robot, ax, q, frames=True, color=LINK_COLOR, label=None, alpha=1.0, lw=4, joint_axes=True,
                  frame_scale=None, limits=False):
         self.robot, self.ax = serial_arm(robot, "robot"), ax
-        self.axis_length = 0.22 * _span(robot)
+        self.axis_length = AXIS_LENGTH * _span(robot)
         q = self._check(q)
         T, body = robot.fkine_all(q), robot.skeleton(q)
         self.links = _line(ax, body, "-", color=color, lw=lw, alpha=alpha, label=label, solid_capstyle="round")
@@ -319,7 +321,7 @@ class ArmDrawing:
             T = self._with_tool(T)
             names = [str(i + robot.first_joint - 1) for i in range(robot.n + 1)] + ["e"] * (len(T) - robot.n - 1)
             labels = _label_groups(T[:, :3, 3], names, 1e-6 * _span(robot))
-            self.frames = FrameDrawing(ax, T, scale=frame_scale or 0.12 * _span(robot), labels=labels,
+            self.frames = FrameDrawing(ax, T, scale=frame_scale or FRAME_SCALE * _span(robot), labels=labels,
                                        alpha=0.85 * alpha, lw=1.2)
         if limits:
             _arm_view(robot, ax)
@@ -363,13 +365,23 @@ class ArmDrawing:
         return moving + (self.frames.artists if self.frames is not None else [])
 
 
-def _arm_view(robot, ax):
-    """Fix the view to the arm's reach, so a sequence of drawings (or a slider) does not rescale."""
+def _view_box(robot, dim):
+    """The centre and half-width of an arm's fixed view: in 3-D a cube about the base, lifted a fifth of the reach,
+    with the reach as half-width (the arm stretched any way but far down stays inside); in 2-D a square of 1.1
+    reaches about the base."""
     span = _span(robot)
+    if dim == 2:
+        return robot.base[:2, 3], 1.1 * span
+    return robot.base[:3, 3] + [0.0, 0.0, 0.2 * span], span
+
+
+def _arm_view(robot, ax):
+    """Fix the view to the arm's reach (:func:`_view_box`), so a sequence of drawings (or a slider) does not
+    rescale."""
     if _is_3d(ax):
-        _cube(ax, robot.base[:3, 3] + [0, 0, 0.2 * span], span)  # the arm stretched any way but far down stays inside
+        _cube(ax, *_view_box(robot, 3))
     else:
-        _square(ax, robot.base[:2, 3], 1.1 * span)
+        _square(ax, *_view_box(robot, 2))
 
 
 def arm_scene(robot, q, frames=True, title=None, workspace=0):
@@ -395,12 +407,12 @@ def arm_scene(robot, q, frames=True, title=None, workspace=0):
     T = robot.fkine_all(q)
     origins = np.concatenate([T[:, :3, 3], (T[-1] @ robot.tool)[None, :3, 3]]) if tool else T[:, :3, 3]
     labels = _label_groups(origins, names + ["e"] * tool, 1e-6 * span) if frames else []
-    center = robot.base[:3, 3] + ([0.0, 0.0, 0.2 * span] if dim == 3 else 0.0)
+    center, half = _view_box(robot, dim)
     return {"dim": dim, "title": robot.title if title is None else title, "view": list(VIEW),
-            "center": center.tolist(), "half": float(span if dim == 3 else 1.1 * span),
+            "center": np.r_[center, robot.base[2, 3]][:3].tolist(), "half": float(half),
             "kinematics": robot.compiled().script,
             "arm": {"n": robot.n, "frames": frames, "labels": labels, "tool": tool, "joint_axes": True,
-                    "axis_length": 0.22 * span, "frame_scale": 0.12 * span},
+                    "axis_length": AXIS_LENGTH * span, "frame_scale": FRAME_SCALE * span},
             "cloud": np.round(robot.fkine(robot.random_q(count, seed=0))[:, :3, 3], 4).tolist()}
 
 
