@@ -64,7 +64,7 @@ VIEWS = {  # name → the cell that shows it
 }
 # Every frame a view draws, in the page's clock, with the notebook cell it was drawn in (taken at once: an image
 # that the next frame replaces leaves the page): robmod's views count their frames in the canvas's data-frames
-# attribute; drawImage on a canvas and a new img or src catch other drawings (an ipympl canvas, an inline figure).
+# attribute; drawImage on a canvas and a new img or src catch other drawings (a canvas widget, an inline figure).
 INSTRUMENT = """
 window.__frames = [];
 const frame = (el, t) => window.__frames.push([el.closest ? el.closest('.jp-Cell') : null, t]);
