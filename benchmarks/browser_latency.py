@@ -25,7 +25,7 @@ import time
 from pathlib import Path
 
 sys.path.insert(0, str(Path(__file__).resolve().parents[1] / "tests"))
-from fixtures.lab import serve  # noqa: E402 — the browser tests' JupyterLab launcher, shared
+from fixtures.lab import run_all, serve  # noqa: E402 — the browser tests' JupyterLab launcher, shared
 
 TOKEN = "robmod-latency"
 FLAGS = ["--no-sandbox", "--disable-gpu", "--disable-quic", "--no-first-run", "--disable-background-networking",
@@ -186,10 +186,7 @@ def main():
             page.add_init_script(INSTRUMENT)
             page.goto(url)
             page.wait_for_selector(".jp-Notebook", timeout=120_000)
-            page.get_by_text("Kernel status: Idle").first.wait_for(state="attached", timeout=120_000)
-            time.sleep(2)
-            page.get_by_role("menuitem", name="Run").click()
-            page.get_by_text("Run All Cells", exact=True).click()
+            run_all(page)
             cells = page.locator(".jp-CodeCell")
             print(f"{'view':38s} {'median':>8s} {'p90':>8s} {'missed':>7s} {'drag':>10s} {'moves':>8s}")
             for k, name in enumerate(VIEWS, start=1):

@@ -12,7 +12,7 @@ from urllib.parse import urlparse
 
 import numpy as np
 import pytest
-from fixtures.lab import serve
+from fixtures.lab import run_all, serve
 
 from robmod import differential, plot, robots
 
@@ -55,10 +55,7 @@ def test_a_slider_moves_the_arm_and_updates_the_pose(lab, tmp_path):
         page.route("**/*", only_loopback)
         page.goto(lab)
         page.wait_for_selector(".jp-Notebook", timeout=120_000)
-        page.get_by_text("Kernel status: Idle").first.wait_for(state="attached", timeout=120_000)  # the kernel is up
-        time.sleep(2)
-        page.get_by_role("menuitem", name="Run").click()
-        page.get_by_text("Run All Cells", exact=True).click()
+        run_all(page)
         numbers = page.locator(".widget-html", has_text="T_e(q)").first
         numbers.wait_for(timeout=180_000)
         tool = page.locator(".widget-vbox", has=numbers).first
@@ -70,8 +67,8 @@ def test_a_slider_moves_the_arm_and_updates_the_pose(lab, tmp_path):
         page.locator(".widget-slider .noUi-handle").first.focus()
         for _ in range(20):
             page.keyboard.press("ArrowRight")
-        deadline = time.time() + 60
-        while time.time() < deadline and (numbers.inner_text() == before_text or figure.evaluate(pixels) == before_png):
+        deadline = time.monotonic() + 60
+        while time.monotonic() < deadline and (numbers.inner_text() == before_text or figure.evaluate(pixels) == before_png):
             time.sleep(0.5)
         tool.screenshot(path=str(tmp_path / "lecture_widget.png"))
         after_text, after_png = numbers.inner_text(), figure.evaluate(pixels)

@@ -6,7 +6,9 @@ while a cell runs, and answers the kernel on the shell socket from its IOPub tas
 ``execute_reply`` from the task waiting for it, until the cell's timeout (then the run goes on as if nothing happened)
 or forever. robmod's widgets therefore never capture (see ``robmod.widgets``). A run that completes proves nothing;
 this test measures, for every cell, the time the kernel took (``execute_input`` to ``execute_reply``, the kernel's
-clock) and the time the client waited for the reply, and fails when the client waited ``STALL`` seconds longer.
+clock) and the time the client waited for the reply (on the monotonic clock: the wall clock of a CI machine may be
+stepped while a cell runs, which once made a 0.6 s cell look like 42 s), and fails when the client waited ``STALL``
+seconds longer.
 The race is rare (a few cells in a hundred), so the test also fails, deterministically, on its cause: a cell during
 which nbclient's Output mimic wrote to the shell socket.
 
@@ -48,10 +50,10 @@ def execute(path, workdir):
     sent, cells, writes = {}, [], [0]
 
     def on_execute(cell, cell_index):
-        sent[cell_index], writes[0] = time.time(), 0
+        sent[cell_index], writes[0] = time.monotonic(), 0
 
     def on_executed(cell, cell_index, execute_reply):
-        received = time.time()
+        received = time.monotonic()
         started = cell.metadata.get("execution", {}).get("iopub.execute_input")
         ran = _epoch(execute_reply["header"]["date"]) - _epoch(started) if started else 0.0
         first = next((line for line in cell.source.splitlines() if not line.startswith("#")), cell.source[:60])

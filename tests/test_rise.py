@@ -72,8 +72,8 @@ def seen(tmp_path_factory):
         page.screenshot(path=str(tmp_path / "rise_first_slide.png"))
 
         page.keyboard.press("Space")                       # reveal.js: next slide
-        deadline = time.time() + 30
-        while time.time() < deadline and present(page) == seen["first"]:
+        deadline = time.monotonic() + 30
+        while time.monotonic() < deadline and present(page) == seen["first"]:
             time.sleep(0.3)
         seen["second"] = present(page)
 
@@ -103,8 +103,8 @@ def seen(tmp_path_factory):
             sliders.first.focus()
             for _ in range(20):
                 page.keyboard.press("ArrowRight")
-            deadline = time.time() + 60
-            while time.time() < deadline and numbers.inner_text() == before:
+            deadline = time.monotonic() + 60
+            while time.monotonic() < deadline and numbers.inner_text() == before:
                 time.sleep(0.5)
             seen["pose"] = (before, numbers.inner_text())
         page.screenshot(path=str(tmp_path / "rise_widget_slide.png"))
