@@ -1,8 +1,9 @@
 """Slider-to-frame latency of the lecture views, measured in a real browser. Prints a table; asserts nothing.
 
 JupyterLab on loopback and headless Chromium (Debian's ``chromium``) through Playwright open a small generated
-notebook with three live views: the three-link arm's joint sliders, the anthropomorphic arm in 3-D, and the CLIK
-gain sliders of chapter 05 (each move re-runs the 4000-step simulation); and, for comparison, the three-link arm
+notebook with four live views: the three-link arm's joint sliders, the anthropomorphic arm in 3-D, the CLIK gain
+sliders of chapter 05 (each move re-runs the 4000-step simulation), and the four postures of the anthropomorphic arm
+for a moved target (chapter 03: solved by the kernel, followed by Newton's method in the browser); and, for comparison, the three-link arm
 drawn by matplotlib in the kernel at every move (``widgets.interactive_output``), as a live view was drawn before
 robmod's views drew in the browser. For each view a slider's arrow key is
 pressed ``--steps`` times (default 50; the left arrow, down from the first value, so that a CLIK gain stays where
@@ -34,7 +35,7 @@ SETUP = """\
 import ipywidgets as W
 import matplotlib.pyplot as plt
 import numpy as np
-from robmod import clik, objectives as ob, plot, robots, trajectory as traj, widgets
+from robmod import clik, ik, plot, robots, trajectory as traj, widgets
 PI = np.pi
 three, anthro = robots.load("three_link_planar"), robots.load("anthropomorphic")
 ref = traj.Reference(x=lambda t: np.stack([0.25 * (1 - np.cos(PI * t)), 0.25 * (2 + np.sin(PI * t)),
@@ -60,6 +61,7 @@ VIEWS = {  # name → the cell that shows it
     "anthropomorphic arm (3-D)": "widgets.arm_sliders(anthro)",
     "CLIK gain sliders (chapter 05)": "widgets.clik_gains(three, run, {'K_P': (500.0, 10.0, 5000.0), "
                                       "'K_O': (100.0, 10.0, 5000.0)})",
+    "IK postures of a moved target (chapter 03)": "widgets.target_sliders(anthro, ik.anthropomorphic, [0.45, 0.3, 0.35])",
     "for comparison: drawn in the kernel": "W.VBox([s3, widgets.interactive_output(draw_three, {'q1': s3})])",
 }
 # Every frame a view draws, in the page's clock, with the notebook cell it was drawn in (taken at once: an image

@@ -126,3 +126,44 @@ def test_the_views_ellipse_is_capped_at_a_singularity(live_view):
     J = differential.task_jacobian(arm.jacobian([0.3, 0.0]), "planar_position")  # stretched out: σ_2 = 0
     got = live_view.evaluate("(J) => view.ellipseAxes(J, 0.3, true, 20)", J.tolist())
     assert max(got["lengths"]) == 20 and all(np.isfinite(got["lengths"]))
+
+
+def test_the_views_linear_solve_is_numpys(live_view):
+    rng = np.random.default_rng(5)
+    for k in (1, 2, 3, 3, 3, 4):
+        A, b = rng.normal(size=(k, k)), rng.normal(size=k)
+        x = live_view.evaluate("([A, b]) => view.solveLinear(A, b)", [A.tolist(), b.tolist()])
+        assert np.allclose(x, np.linalg.solve(A, b), rtol=1e-10, atol=1e-12)
+    assert live_view.evaluate("() => view.solveLinear([[1, 2], [2, 4]], [1, 1])") is None  # singular: refused
+
+
+@pytest.mark.parametrize("name, solver, targets", [
+    ("anthropomorphic", "anthropomorphic", [[0.45, 0.3, 0.35], [-0.2, 0.5, 0.1], [0.3, -0.4, -0.6]]),
+    ("two_link_planar", "two_link_planar", [[1.0, 1.0], [-0.5, 1.2], [1.5, -0.3]])])
+def test_the_views_newton_follows_each_posture_to_the_closed_forms(live_view, name, solver, targets):
+    from robmod import ik
+
+    arm = robots.load(name)
+    script, tol = arm.compiled().script, 1e-9 * arm.reach()
+    for p in targets:  # from each posture at a target 5 cm away, Newton ends on the same posture at p
+        start = getattr(ik, solver)(arm, np.add(p, 0.05 / np.sqrt(len(p))))
+        for q0, q in zip(start.q, getattr(ik, solver)(arm, p).q, strict=True):
+            got = live_view.evaluate("([body, q, p, tol]) => view.newton(new Function('values', body), q, p, tol)",
+                                     [script, q0.tolist(), list(p), tol])
+            assert got is not None and np.allclose(arm.fkine(got)[: len(p), 3], p, rtol=0, atol=tol)
+            assert ik.equivalent(arm, got, q, tol=1e-6).all(), f"{name}: Newton left the posture {np.round(q0, 3)}"
+    far = live_view.evaluate("([body, q, p, tol]) => view.newton(new Function('values', body), q, p, tol)",
+                             [script, [0.3] * arm.n, [3.0 * arm.reach()] + [0.0] * (len(targets[0]) - 1), tol])
+    assert far is None  # out of reach: Newton does not converge, and says so
+
+
+@pytest.mark.parametrize("representation, to_rot", [("ZYZ Euler", "euler_zyz_to_rot"), ("RPY", "rpy_to_rot")])
+def test_the_rotation_views_matrix_in_the_browser_is_orientations(live_view, representation, to_rot):
+    from robmod import orientation, widgets
+
+    script = widgets.rotation_explorer().children[1].scene["kinematics"]
+    for angles in np.random.default_rng(3).uniform(-np.pi, np.pi, size=(6, 3)):
+        got = live_view.evaluate("([body, values]) => new Function('values', body)(values).R",
+                                 [script, [representation, *angles.tolist()]])
+        R = getattr(orientation, to_rot)(angles)
+        assert np.allclose(np.reshape(got, (3, 3)), R, rtol=0, atol=1e-14)

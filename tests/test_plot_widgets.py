@@ -238,3 +238,32 @@ def test_force_ellipse_and_the_explorer_with_both():
     assert np.all(np.isfinite(x)) and np.ptp(x) > 10
     box = widgets.jacobian_explorer(arm, q0=[0.3, 0.9], force=True)
     assert "σ(J)" in box.children[0].children[1].value
+
+
+def test_target_sliders_send_every_posture_and_say_why_there_is_none():
+    from robmod import ik
+
+    arm = robots.load("anthropomorphic")
+    box = widgets.target_sliders(arm, ik.anthropomorphic, [0.45, 0.3, 0.35])
+    sliders, numbers, view = box.children[0].children[0].children, box.children[0].children[1], box.children[1]
+    assert [s.description for s in sliders] == ["p_x", "p_y", "p_z"] and all(s.continuous_update for s in sliders)
+    assert view.scene["postures"]["cols"] == view.scene["postures"]["rows"] == 2  # four panels, 2 × 2
+    sliders[0].value = 0.2
+    sols = ik.anthropomorphic(arm, [0.2, 0.3, 0.35])
+    assert np.allclose(view.postures["q"], sols.q, rtol=0, atol=1e-12) and view.postures["labels"] == list(sols.labels)
+    assert numbers.value.count("<tr>") == 5 and "shoulder left, elbow up" in numbers.value  # a row per posture
+    for q in view.postures["q"]:
+        assert np.allclose(arm.fkine(q)[:3, 3], [0.2, 0.3, 0.35], atol=1e-12)
+    sliders[0].value, sliders[1].value = 0.0, 0.0  # on the z0 axis: the shoulder singularity's warning is printed
+    assert "z0 axis" in numbers.value and len(view.postures["q"]) == 4
+    sliders[0].value = 1.0  # out of reach: no posture, and the reason
+    assert view.postures["q"] == [] and "out of reach" in numbers.value
+
+
+def test_target_sliders_refuse_an_arm_without_a_square_position_jacobian_and_an_unreachable_start():
+    from robmod import ik
+
+    with pytest.raises(ValueError, match="three_link_planar has 3 joints"):
+        widgets.target_sliders(robots.load("three_link_planar"), ik.two_link_planar, [1.0, 1.0])
+    with pytest.raises(ValueError, match="p0 must be a target that two_link_planar reaches: .*out of reach"):
+        widgets.target_sliders(robots.load("two_link_planar"), ik.two_link_planar, [3.0, 0.0])

@@ -461,6 +461,7 @@ CASES = {
     "widgets.clik_gains": F(arm=ARM2, gains={"K": (50.0, 10.0, 100.0)}, kinds={"gains": "object"},
                             run=lambda K=50.0: clik.simulate(ARM2.get(), REF.get(), Q2, task="planar_position", K=K,
                             T=0.05, dt=1e-2), examples=3),
+    "widgets.target_sliders": F(arm=ARM2, solve=ik.two_link_planar, p0=[1.0, 1.0], z_axes=(1,), examples=3),
     "widgets.interactive_output": F(f=print, kinds={"controls": "object"}, examples=3,
                                     controls=Lazy(lambda: {"x": importlib.import_module("ipywidgets").FloatSlider()})),
 }

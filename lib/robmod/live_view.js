@@ -5,6 +5,12 @@
 // The view listens to its sliders' models in the browser ("controls"), so a dragged slider redraws here at the
 // display's rate, without a round trip to the kernel; the kernel only prints the numbers. A 3-D view turns with
 // the left button, zooms with the wheel, and a double click puts the first view back.
+//
+// A postures view (scene "postures", widgets.target_sliders) draws the inverse kinematics' solutions of a target
+// moved by its sliders, one panel each: the kernel solves in closed form ("postures", sent at each move, a moment
+// later); meanwhile the browser follows every posture to the slider's target by Newton's method on the same
+// generated kinematics, from where it was (the iteration of chapter 03, Sec. 11), so the arms move at the
+// display's rate. A posture Newton does not bring within the tolerance is drawn faded until the kernel answers.
 
 const COLORS = { link: "#555555", axis: "#8c8c8c", tip: "#ff7f0e", x: "#d62728", y: "#2ca02c", z: "#1f77b4" };
 const SIZE = 440;  // CSS pixels, square
@@ -58,6 +64,52 @@ export function ellipseAxes(J, scale, force, cap) {
     return v <= 1e-20 * Math.max(top, 1) ? cap : Math.min(scale / sigma, cap);
   });
   return { U: vectors, lengths };
+}
+
+/** x with A x = b (A k × k, rows), by Gaussian elimination with partial pivoting; null when a pivot vanishes. */
+export function solveLinear(A, b) {
+  const k = b.length, M = A.map((row, i) => [...row, b[i]]);
+  const scale = Math.max(...A.flat().map(Math.abs)) || 1;
+  for (let c = 0; c < k; c++) {
+    let r = c;
+    for (let i = c + 1; i < k; i++) if (Math.abs(M[i][c]) > Math.abs(M[r][c])) r = i;
+    if (Math.abs(M[r][c]) <= 1e-12 * scale) return null;
+    [M[c], M[r]] = [M[r], M[c]];
+    for (let i = c + 1; i < k; i++) {
+      const f = M[i][c] / M[c][c];
+      for (let j = c; j <= k; j++) M[i][j] -= f * M[c][j];
+    }
+  }
+  const x = new Array(k).fill(0);
+  for (let i = k - 1; i >= 0; i--) {
+    let v = M[i][k];
+    for (let j = i + 1; j < k; j++) v -= M[i][j] * x[j];
+    x[i] = v / M[i][i];
+  }
+  return x;
+}
+
+/** Jᵀ (J Jᵀ + λ² I)⁻¹ e, the damped least-squares step (book eq. 3.59), for a J_P that has lost rank. */
+function dampedStep(J, e, lambda2) {
+  const JJ = J.map((r, i) => J.map((s, j) => r.reduce((a, x, k) => a + x * s[k], 0) + (i === j ? lambda2 : 0)));
+  const y = solveLinear(JJ, e);
+  return y && J[0].map((_, k) => J.reduce((a, r, i) => a + r[k] * y[i], 0));
+}
+
+/** Newton–Raphson from q to the position p (m = n rows of J): q ← q + J_P⁻¹(q) (p − p_e(q)), as in chapter 03,
+ *  Sec. 11, with a damped least-squares step where J_P is singular (a posture on the z0 axis would stay stuck
+ *  there); the q with ‖p − p_e‖ ≤ tol, or null after 30 steps (out of reach, or still far). */
+export function newton(kinematics, q, p, tol) {
+  for (let step = 0; step <= 30; step++) {
+    const kin = kinematics(q), pe = origin(kin.T[kin.T.length - 1]), J = kin.J.slice(0, p.length);
+    const e = p.map((v, i) => v - pe[i]);
+    if (Math.hypot(...e) <= tol) return q;
+    if (step === 30) return null;
+    const dq = solveLinear(J, e) || dampedStep(J, e, 1e-6 * Math.max(...J.flat().map(Math.abs)) ** 2);
+    if (!dq) return null;
+    q = q.map((v, i) => v + dq[i]);
+  }
+  return null;
 }
 
 // --- the camera: 2-D axes, or a 3-D orthographic view with elevation and azimuth as matplotlib's -------------
@@ -129,19 +181,22 @@ const column = (T, j) => [T[j], T[4 + j], T[8 + j]];
 const origin = (T) => [T[3], T[7], T[11]];
 
 /** The axes: a framed square with ticks in metres (2-D), or the floor grid and the cube's named edges (3-D). */
-function drawAxes(ctx, cam, scene) {
+function drawAxes(ctx, cam, scene, named = true) {
   ctx.save();
+  // without its ticks' labels and axis names when not ``named`` (the panels of a postures view share them)
+  const write = named ? (s, x, y) => ctx.fillText(s, x, y) : () => {};
+  const mark = named ? (...a) => text(ctx, cam, ...a) : () => {};
   ctx.strokeStyle = "#cccccc"; ctx.fillStyle = "#333333"; ctx.font = "10px sans-serif"; ctx.lineWidth = 1;
   const h = scene.dim === 3 ? scene.half : cam.half, [cx, cy, cz] = scene.center, unit = scene.unit ?? " [m]";
   if (scene.dim === 2) {
     const [x0, y0] = cam.project([cx - h, cy + h, 0]), [x1, y1] = cam.project([cx + h, cy - h, 0]);
     ctx.strokeStyle = "#333333"; ctx.strokeRect(x0, y0, x1 - x0, y1 - y0);
     ctx.textAlign = "center";  // each tick's label centred below its tick, or right-aligned left of it
-    for (const v of ticks(cx - h, cx + h)) { const [x] = cam.project([v, cy - h, 0]); ctx.fillText(label(v), x, y1 + 14); ctx.beginPath(); ctx.moveTo(x, y1); ctx.lineTo(x, y1 - 4); ctx.stroke(); }
-    ctx.fillText("x" + unit, (x0 + x1) / 2, y1 + 30);
-    ctx.save(); ctx.translate(x0 - 42, (y0 + y1) / 2); ctx.rotate(-Math.PI / 2); ctx.fillText("y" + unit, 0, 0); ctx.restore();
+    for (const v of ticks(cx - h, cx + h)) { const [x] = cam.project([v, cy - h, 0]); write(label(v), x, y1 + 14); ctx.beginPath(); ctx.moveTo(x, y1); ctx.lineTo(x, y1 - 4); ctx.stroke(); }
+    write("x" + unit, (x0 + x1) / 2, y1 + 30);
+    ctx.save(); ctx.translate(x0 - 42, (y0 + y1) / 2); ctx.rotate(-Math.PI / 2); write("y" + unit, 0, 0); ctx.restore();
     ctx.textAlign = "right";
-    for (const v of ticks(cy - h, cy + h)) { const [, y] = cam.project([cx - h, v, 0]); ctx.fillText(label(v), x0 - 4, y + 3); ctx.beginPath(); ctx.moveTo(x0, y); ctx.lineTo(x0 + 4, y); ctx.stroke(); }
+    for (const v of ticks(cy - h, cy + h)) { const [, y] = cam.project([cx - h, v, 0]); write(label(v), x0 - 4, y + 3); ctx.beginPath(); ctx.moveTo(x0, y); ctx.lineTo(x0 + 4, y); ctx.stroke(); }
   } else {
     const z = cz - h, xs = ticks(cx - h, cx + h), ys = ticks(cy - h, cy + h);
     for (const v of xs) polyline(ctx, cam, [[v, cy - h, z], [v, cy + h, z]], { color: "#dddddd" });
@@ -158,13 +213,13 @@ function drawAxes(ctx, cam, scene) {
       return side < 0 ? [-nx, -ny] : [nx, ny];
     };
     const [ux, uy] = outward([cx - h, ey, z], [cx + h, ey, z]), [vx, vy] = outward([ex, cy - h, z], [ex, cy + h, z]);
-    for (const v of xs) text(ctx, cam, [v, ey, z], label(v), "#555555", 12 * ux, 12 * uy, 9, "center", "middle");
-    for (const v of ys) text(ctx, cam, [ex, v, z], label(v), "#555555", 12 * vx, 12 * vy, 9, "center", "middle");
-    for (const v of ticks(cz - h, cz + h)) text(ctx, cam, [zx, zy, v], label(v), "#555555", -8, 0, 9, "right", "middle");
+    for (const v of xs) mark([v, ey, z], label(v), "#555555", 12 * ux, 12 * uy, 9, "center", "middle");
+    for (const v of ys) mark([ex, v, z], label(v), "#555555", 12 * vx, 12 * vy, 9, "center", "middle");
+    for (const v of ticks(cz - h, cz + h)) mark([zx, zy, v], label(v), "#555555", -8, 0, 9, "right", "middle");
     polyline(ctx, cam, [[zx, zy, z], [zx, zy, cz + h]], { color: "#bbbbbb" });
-    text(ctx, cam, [cx, ey, z], "x" + unit, "#333333", 28 * ux, 28 * uy, 11, "center", "middle");
-    text(ctx, cam, [ex, cy, z], "y" + unit, "#333333", 28 * vx, 28 * vy, 11, "center", "middle");
-    text(ctx, cam, [zx, zy, cz + h], "z" + unit, "#333333", 0, -10, 11, "center");
+    mark([cx, ey, z], "x" + unit, "#333333", 28 * ux, 28 * uy, 11, "center", "middle");
+    mark([ex, cy, z], "y" + unit, "#333333", 28 * vx, 28 * vy, 11, "center", "middle");
+    mark([zx, zy, cz + h], "z" + unit, "#333333", 0, -10, 11, "center");
   }
   ctx.restore();
 }
@@ -455,6 +510,38 @@ function drawFigure(ctx, figure) {
 
 // --- the view ----------------------------------------------------------------------------------------------------
 
+/** The panels of a postures view: the same camera in each (turning one turns all), the arm at its posture with
+ *  the z axes of the frames ``z_axes`` as arrows, the target as a black cross, the posture's label above it; faded
+ *  while Newton has not reached the target. */
+function drawPostures(ctx, scene, state, tracked, p) {
+  const { cols, rows, panel, z_axes: zAxes, arrow } = scene.postures;
+  const target = scene.dim === 2 ? [p[0], p[1], 0] : p;
+  tracked.forEach((t, k) => {
+    const left = (k % cols) * panel, top = 26 + Math.floor(k / cols) * panel;
+    const box = scene.dim === 2 ? { left: left + 50, top: top + 22, width: panel - 62, height: panel - 62 }  // room for ticks
+      : { left: left + 14, top: top + 18, width: panel - 28, height: panel - 58 };
+    const cam = camera(scene, state, box);
+    ctx.save();
+    ctx.beginPath(); ctx.rect(left, top, panel, panel); ctx.clip();
+    drawAxes(ctx, cam, scene, k === (rows - 1) * cols);  // ticks and names on the bottom-left panel only
+    drawArm(ctx, cam, scene, t.kin);
+    for (const i of zAxes) {  // z_i, the axis of joint i + 1: a flipped axis tells two postures on one segment apart
+      const o = origin(t.kin.T[i]), z = add(o, column(t.kin.T[i], 2), arrow);
+      polyline(ctx, cam, [o, z], { color: COLORS.z, width: 2 });
+      dots(ctx, cam, [z], COLORS.z, COLORS.z, 2.5);
+    }
+    if (!t.reached) { ctx.fillStyle = "rgba(255, 255, 255, 0.65)"; ctx.fillRect(left, top, panel, panel); }
+    const [x, y] = cam.project(target);  // over the fade: the target the arm does not reach stays plain
+    ctx.strokeStyle = "#000000"; ctx.lineWidth = 2;
+    ctx.beginPath(); ctx.moveTo(x - 5, y - 5); ctx.lineTo(x + 5, y + 5); ctx.moveTo(x - 5, y + 5); ctx.lineTo(x + 5, y - 5); ctx.stroke();
+    ctx.fillStyle = "#222222"; ctx.font = "11px sans-serif"; ctx.textAlign = "center";
+    ctx.fillText(`(${String.fromCharCode(97 + k)}) ${t.label}`, left + panel / 2, top + 13);
+    if (!t.reached) { ctx.fillStyle = "#b00000"; ctx.fillText("not reached (see the message above)", left + panel / 2, top + 28); }
+    ctx.restore();
+  });
+  ctx.textAlign = "start";
+}
+
 async function controlModels(model) {
   const ids = model.get("controls").map((ref) => ref.replace(/^IPY_MODEL_/, ""));
   return Promise.all(ids.map((id) => model.widget_manager.get_model(id)));
@@ -462,7 +549,9 @@ async function controlModels(model) {
 
 function render({ model, el }) {
   const scene = model.get("scene"), ratio = window.devicePixelRatio || 1;
-  const [W, H] = scene.figure ? [scene.width, scene.height] : [SIZE, SIZE];
+  const [W, H] = scene.figure ? [scene.width, scene.height]
+    : scene.postures ? [scene.postures.cols * scene.postures.panel, 26 + scene.postures.rows * scene.postures.panel]
+      : [SIZE, SIZE];
   const canvas = document.createElement("canvas");
   canvas.width = Math.round(W * ratio); canvas.height = Math.round(H * ratio);
   canvas.style.width = `${W}px`; canvas.style.height = `${H}px`;
@@ -470,8 +559,28 @@ function render({ model, el }) {
   el.appendChild(canvas);
   const kinematics = scene.kinematics ? new Function("values", scene.kinematics) : null;  // eslint-disable-line no-new-func
   const state = { elev: scene.view?.[0] ?? 0, azim: scene.view?.[1] ?? 0, zoom: 1 }, first = { ...state };
-  if (!scene.figure) camera(scene, state, BOX);  // fixes state.fit
-  let controls = [], pending = false, frames = 0;
+  if (!scene.figure && !scene.postures) camera(scene, state, BOX);  // fixes state.fit
+  let controls = [], pending = false, frames = 0, tracked = [];
+  const target = () => controls.map((m) => m.get("value"));
+
+  function follow() {  // every posture to the sliders' target, by Newton from where it is
+    const p = target();
+    tracked = tracked.map((t) => {
+      const q = newton(kinematics, t.q, p, scene.postures.tol);
+      return q ? { ...t, q, kin: kinematics(q), reached: true } : { ...t, reached: false };
+    });
+  }
+
+  function answered() {  // the kernel's closed-form postures (for the target it was sent), then on to the sliders'
+    const { q, labels } = model.get("postures");
+    if (q && q.length) {
+      tracked = q.map((qk, k) => ({ q: qk, label: labels[k], kin: kinematics(qk), reached: true }));
+      follow();
+    } else {
+      tracked = tracked.map((t) => ({ ...t, reached: false }));  // none (out of reach): the last ones stay, faded
+    }
+    redraw();
+  }
 
   function draw() {  // the page shows the canvas only after this task: no half-drawn frame, no buffer needed
     pending = false;
@@ -481,6 +590,11 @@ function render({ model, el }) {
     if (scene.figure) {
       const figure = model.get("figure");
       if (figure.panels) drawFigure(ctx, figure);
+    } else if (scene.postures) {
+      const p = target();
+      ctx.fillStyle = "#222222"; ctx.font = "12px sans-serif"; ctx.textAlign = "center";
+      ctx.fillText(`${scene.title} p = [${p.map(label).join(", ")}] m`, W / 2, 16);
+      drawPostures(ctx, scene, state, tracked, p);
     } else {
       const cam = camera(scene, state, BOX), kin = kinematics(controls.map((m) => m.get("value")));
       drawAxes(ctx, cam, scene);
@@ -512,13 +626,18 @@ function render({ model, el }) {
     canvas.addEventListener("wheel", (ev) => { ev.preventDefault(); state.zoom = Math.max(0.25, Math.min(8, state.zoom * Math.exp(-0.001 * ev.deltaY))); redraw(); }, { passive: false });
     canvas.addEventListener("dblclick", () => { Object.assign(state, first); redraw(); });
   }
+  const moved = scene.postures ? () => { follow(); redraw(); } : redraw;
   model.on("change:figure", redraw);
+  if (scene.postures) model.on("change:postures", answered);
   controlModels(model).then((models) => {
     controls = models;
-    if (!scene.figure) for (const m of models) m.on("change:value", redraw);
-    draw();
+    if (!scene.figure) for (const m of models) m.on("change:value", moved);
+    if (scene.postures) answered(); else draw();
   });
-  return () => { model.off("change:figure", redraw); for (const m of controls) m.off("change:value", redraw); };
+  return () => {
+    model.off("change:figure", redraw); model.off("change:postures", answered);
+    for (const m of controls) m.off("change:value", moved);
+  };
 }
 
 export default { render };

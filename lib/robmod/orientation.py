@@ -43,6 +43,16 @@ def _elementary(a, axis):
     return R
 
 
+#: The coordinate axes (0 = x, 1 = y, 2 = z) of the three rotations each set of angles [φ, ϑ, ψ] composes:
+#: ZYZ Euler angles R_z(φ) R_y'(ϑ) R_z''(ψ), eq. (2.18); Roll–Pitch–Yaw R_z(φ) R_y(ϑ) R_x(ψ), eq. (2.21).
+ANGLE_AXES = {"euler_zyz": (2, 1, 2), "rpy": (2, 1, 0)}
+
+
+def _composed(phi, axes):
+    """R_a(φ) R_b(ϑ) R_c(ψ) for angles ``phi`` (..., 3) about the coordinate axes ``axes`` = (a, b, c)."""
+    return _elementary(phi[..., 0], axes[0]) @ _elementary(phi[..., 1], axes[1]) @ _elementary(phi[..., 2], axes[2])
+
+
 def rotx(angle: ArrayLike) -> np.ndarray:
     """R_x(γ), eq. (2.8), for angles of any shape ``(...)`` → ``(..., 3, 3)``; ``rotx(np.pi/2) @ [0, 1, 0]`` is z."""
     return _elementary(numbers(angle, "angle"), 0)
@@ -158,8 +168,7 @@ def euler_zyz_to_rot(phi: ArrayLike) -> np.ndarray:
     ValueError
         When phi does not have 3 entries in its last axis, or is not finite and real.
     """
-    phi = vectors(phi, 3, "phi")
-    return _elementary(phi[..., 0], 2) @ _elementary(phi[..., 1], 1) @ _elementary(phi[..., 2], 2)
+    return _composed(vectors(phi, 3, "phi"), ANGLE_AXES["euler_zyz"])
 
 
 def rot_to_euler_zyz(R: ArrayLike, branch: str = "positive", *, assume_valid: bool = False) -> np.ndarray:
@@ -237,8 +246,7 @@ def rpy_to_rot(phi: ArrayLike) -> np.ndarray:
     ValueError
         When phi does not have 3 entries in its last axis, or is not finite and real.
     """
-    phi = vectors(phi, 3, "phi")
-    return _elementary(phi[..., 0], 2) @ _elementary(phi[..., 1], 1) @ _elementary(phi[..., 2], 0)
+    return _composed(vectors(phi, 3, "phi"), ANGLE_AXES["rpy"])
 
 
 def rot_to_rpy(R: ArrayLike, branch: str = "positive", *, assume_valid: bool = False) -> np.ndarray:

@@ -11,7 +11,8 @@ messages, the kernel's busy and idle, ipywidgets' one message in flight), so a k
 frames per second while a slider is dragged; ``benchmarks/browser_latency.py`` measures both. The CLIK gain
 sliders re-run a simulation in the kernel at every move; its report (:class:`robmod.plot.ClikReport`, laid out by
 matplotlib but never drawn there) goes to the browser as lines (:func:`robmod.plot.figure_scene`) and is drawn
-there. Nothing comes from a CDN: anywidget's front end is installed with the package. Everything works in
+there. The postures of a moved target (``target_sliders``) are solved in closed form by the kernel and followed,
+meanwhile, by Newton's method in the browser. Nothing comes from a CDN: anywidget's front end is installed with the package. Everything works in
 JupyterLab 4 and Notebook 7; in tests the boxes are plain objects (``tool.children``, ``html.value``)::
 
     from robmod import robots, widgets
@@ -114,6 +115,7 @@ class _BrowserView(anywidget.AnyWidget):
     scene = traitlets.Dict().tag(sync=True)
     controls = traitlets.List().tag(sync=True, **w.widget_serialization)
     figure = traitlets.Dict().tag(sync=True)
+    postures = traitlets.Dict().tag(sync=True)
 
 
 def _assemble(controls, numbers, view, update):
@@ -247,15 +249,114 @@ def jacobian_explorer(arm, q0=None, task=None, scale=0.3, force=False):
     return _assemble(sliders, numbers, view, update)
 
 
+def _postures_html(sols, names):
+    """The postures of an IK solution as an HTML table: one row per posture, its label, then q [rad, m]."""
+    head = "".join(f"<th style='padding:0 6px'>{html.escape(n)}</th>" for n in names)
+    rows = "".join(f"<tr><td style='padding:0 6px'>({chr(97 + k)}) {html.escape(str(label))}</td>"
+                   + "".join(f"<td style='padding:0 6px;text-align:right'>{x:.4f}</td>" for x in np.round(q, 4) + 0.0)
+                   + "</tr>" for k, (q, label) in enumerate(zip(np.asarray(sols.q, dtype=float), sols.labels,
+                                                                 strict=True)))
+    return (f"<b>q of each posture</b><table style='font-family:monospace'><tr><th></th>{head}</tr>{rows}</table>")
+
+
+def target_sliders(arm, solve, p0, z_axes=()):
+    """Sliders for a target position p: the inverse kinematics' postures of ``arm`` move while a slider is dragged,
+    one panel each, and q of every posture is printed.
+
+    The kernel solves in closed form (``solve(arm, p)``, e.g. :func:`robmod.ik.anthropomorphic`), a moment after
+    each move; meanwhile the browser follows every posture to the slider's target by Newton's method on the arm's
+    generated kinematics (q ← q + J_P⁻¹ (p − p_e), the iteration of chapter 03, Sec. 11), from where it was, so the
+    arms move at the display's rate. A posture Newton does not bring to the target (out of reach, at a singularity)
+    is drawn faded until the kernel answers. The kernel's errors (out of reach) and warnings (a singular posture)
+    are printed. A 3-D view turns and zooms with the mouse, every panel together.
+
+    Parameters
+    ----------
+    arm : SerialArm
+        An arm with as many joints as the target has coordinates (3 in space, 2 for a planar arm), so that J_P is
+        square for Newton's method.
+    solve : callable
+        ``solve(arm, p)`` → :class:`robmod.ik.Solutions`, e.g. ``ik.anthropomorphic`` or ``ik.two_link_planar``.
+    p0 : array_like, shape (3,) or (2,)
+        The first target [m], within reach: ``solve(arm, p0)`` must succeed.
+    z_axes : sequence of int
+        Frames i whose axis z_i (the axis of joint i + 1) is drawn as an arrow, as :func:`robmod.plot.solutions`
+        draws it: ``(2,)`` tells apart the anthropomorphic arm's postures that lie on one segment.
+
+    Returns
+    -------
+    ipywidgets.VBox
+        ``children[0]``: the sliders and the postures (HTML); ``children[1]``: the view.
+
+    Raises
+    ------
+    ValueError
+        When the arm has not as many joints as the target coordinates, p0 is not a target within reach, or a
+        frame of z_axes is not one of the arm's.
+    TypeError
+        When z_axes is not a tuple of ints, or ``solve`` returns no Solutions.
+    """
+    serial_arm(arm)
+    function(solve, "solve", "(arm, p) → ik.Solutions")
+    dim = 2 if arm.planar else 3
+    if arm.n != dim:
+        raise ValueError(f"target_sliders moves a position target with as many joints as coordinates (J_P square): "
+                         f"{dim} for a {'planar' if dim == 2 else 'spatial'} arm; "
+                         f"{arm.name or 'the arm'} has {arm.n} joints")
+    p0 = _one(p0, dim, "p0", f"{dim} coordinates of the target [m]")
+    try:
+        first = solve(arm, p0)
+    except ValueError as err:
+        raise ValueError(f"p0 must be a target that {arm.name or 'the arm'} reaches: {err}") from err
+    if not (hasattr(first, "q") and hasattr(first, "labels")):
+        raise TypeError(f"solve must return the Solutions of an ik solver (rows q, labels); got {describe(first)}")
+    reach, base = arm.reach() or 1.0, arm.base[:dim, 3]
+    sliders = [_slider(f"p_{axis}", p0[i], round(base[i] - 1.05 * reach, 2), round(base[i] + 1.05 * reach, 2), 0.01)
+               for i, axis in enumerate("xyz"[:dim])]
+    if not isinstance(z_axes, (tuple, list)) or not all(isinstance(i, int) and not isinstance(i, bool) for i in z_axes):
+        raise TypeError(f"z_axes must be a tuple of frame numbers (ints, e.g. (2,)); got {describe(z_axes)}")
+    if not all(0 <= i <= arm.n for i in z_axes):
+        raise ValueError(f"z_axes must be frame numbers 0 … {arm.n}; got {z_axes}")
+    numbers = w.HTML(layout=w.Layout(min_height="230px"))  # the table, or a message: the view below stays put
+    count = max(len(first.labels), 1)
+    cols = count if count <= 2 else (2 if count == 4 else 4)
+    scene = plot.arm_scene(arm, first.q[0], frames=False, title=f"{arm.title}: the {count} postures for")
+    scene["arm"]["joint_axes"] = False
+    # about the base; in 3-D a cube of half-width 0.75 reach: its corners fill a panel, and so does the ball of the
+    # reach (the arms larger than in the whole workspace's cube); in 2-D the square holds that ball
+    scene["center"], scene["half"] = arm.base[:3, 3].tolist(), (1.05 if dim == 2 else 0.75) * reach
+    scene["postures"] = {"cols": cols, "rows": -(-count // cols), "panel": 300 if cols <= 2 else 240,
+                         "tol": 1e-9 * reach, "z_axes": list(z_axes), "arrow": 0.25 * reach}
+    view = _BrowserView(scene=scene, controls=sliders)
+
+    def update(*_):
+        p = np.array([s.value for s in sliders])
+        with warnings.catch_warnings(record=True) as caught:
+            warnings.simplefilter("always")
+            try:
+                sols = solve(arm, p)
+            except (SingularityError, ValueError) as err:
+                view.postures = {"q": [], "labels": []}
+                numbers.value = f"<span style='color:#b00'>{html.escape(str(err))}</span>"
+                return
+        view.postures = {"q": np.asarray(sols.q, dtype=float).tolist(), "labels": [str(x) for x in sols.labels]}
+        numbers.value = _postures_html(sols, arm.joint_names) + "".join(  # each warning once
+            f"<br><span style='color:#a60'>⚠ {html.escape(m)}</span>" for m in dict.fromkeys(str(c.message) for c in caught))
+
+    return _assemble(sliders, numbers, view, update)
+
+
 _REPRESENTATIONS = {"ZYZ Euler": ori.euler_zyz_to_rot, "RPY": ori.rpy_to_rot}
+_ANGLE_AXES = {"ZYZ Euler": ori.ANGLE_AXES["euler_zyz"], "RPY": ori.ANGLE_AXES["rpy"]}
 
 
 def _rotation_script():
     """The body of a JavaScript function of [representation, φ, ϑ, ψ] returning ``{R}``: ZYZ Euler angles,
-    R_z(φ) R_y(ϑ) R_z(ψ), eq. (2.18), or RPY, R_z(φ) R_y(ϑ) R_x(ψ), eq. (2.21), generated by sympy."""
-    a, b, c = sp.symbols("a b c", real=True)
-    R = {"ZYZ Euler": symbolic.rotz(a) * symbolic.roty(b) * symbolic.rotz(c),
-         "RPY": symbolic.rotz(a) * symbolic.roty(b) * symbolic.rotx(c)}
+    eq. (2.18), or RPY, eq. (2.21), the rotations about the axes of :data:`robmod.orientation.ANGLE_AXES`,
+    generated by sympy."""
+    angles, about = sp.symbols("a b c", real=True), (symbolic.rotx, symbolic.roty, symbolic.rotz)
+    R = {name: sp.prod([about[axis](x) for axis, x in zip(axes, angles, strict=True)], start=sp.eye(3))
+         for name, axes in _ANGLE_AXES.items()}
     entries = {name: "[" + ", ".join(sp.printing.jscode(x) for x in M) + "]" for name, M in R.items()}
     return (f"const [representation, a, b, c] = values;\n"
             f"return {{R: representation === 'RPY' ? {entries['RPY']} : {entries['ZYZ Euler']}}};")
@@ -427,4 +528,4 @@ def interactive_output(f, controls):
     return out
 
 
-__all__ = ["arm_sliders", "clik_gains", "interactive_output", "jacobian_explorer", "rotation_explorer"]
+__all__ = ["arm_sliders", "clik_gains", "interactive_output", "jacobian_explorer", "rotation_explorer", "target_sliders"]
