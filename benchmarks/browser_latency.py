@@ -61,7 +61,7 @@ VIEWS = {  # name → the cell that shows it
     "anthropomorphic arm (3-D)": "widgets.arm_sliders(anthro)",
     "CLIK gain sliders (chapter 05)": "widgets.clik_gains(three, run, {'K_P': (500.0, 10.0, 5000.0), "
                                       "'K_O': (100.0, 10.0, 5000.0)})",
-    "IK postures of a moved target (chapter 03)": "widgets.target_sliders(anthro, ik.anthropomorphic, [0.45, 0.3, 0.35])",
+    "IK postures, moved target (chapter 03)": "widgets.target_sliders(anthro, ik.anthropomorphic, [0.45, 0.3, 0.35])",
     "for comparison: drawn in the kernel": "W.VBox([s3, widgets.interactive_output(draw_three, {'q1': s3})])",
 }
 # Every frame a view draws, in the page's clock, with the notebook cell it was drawn in (taken at once: an image
