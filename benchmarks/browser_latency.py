@@ -3,8 +3,9 @@
 JupyterLab on loopback and headless Chromium (Debian's ``chromium``) through Playwright open a small generated
 notebook with four live views: the three-link arm's joint sliders, the anthropomorphic arm in 3-D, the CLIK gain
 sliders of chapter 05 (each move re-runs the 4000-step simulation), and the four postures of the anthropomorphic arm
-for a moved target (chapter 03: solved by the kernel, followed by Newton's method in the browser); and, for comparison, the three-link arm
-drawn by matplotlib in the kernel at every move (``widgets.interactive_output``), as a live view was drawn before
+for a moved target (chapter 03: solved by the kernel, followed by Newton's method in the browser); and, for
+comparison, the three-link arm drawn by matplotlib in the kernel at every move (``widgets.interactive_output``), as a
+live view was drawn before
 robmod's views drew in the browser. For each view a slider's arrow key is
 pressed ``--steps`` times (default 50; the left arrow, down from the first value, so that a CLIK gain stays where
 the Euler step is stable); the time from each key press to the next frame drawn on the view's canvas (robmod's
@@ -22,7 +23,6 @@ import shutil
 import statistics
 import sys
 import tempfile
-import time
 from pathlib import Path
 
 sys.path.insert(0, str(Path(__file__).resolve().parents[1] / "tests"))

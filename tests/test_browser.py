@@ -68,7 +68,8 @@ def test_a_slider_moves_the_arm_and_updates_the_pose(lab, tmp_path):
         for _ in range(20):
             page.keyboard.press("ArrowRight")
         deadline = time.monotonic() + 60
-        while time.monotonic() < deadline and (numbers.inner_text() == before_text or figure.evaluate(pixels) == before_png):
+        while time.monotonic() < deadline and (numbers.inner_text() == before_text
+                                               or figure.evaluate(pixels) == before_png):
             time.sleep(0.5)
         tool.screenshot(path=str(tmp_path / "lecture_widget.png"))
         after_text, after_png = numbers.inner_text(), figure.evaluate(pixels)

@@ -280,8 +280,8 @@ def _spatial_elbow(p_wrist, a2, a3, what, names=("a2", "a3")):
     rows, labels = [], []
     for shoulder, t1, r in (("shoulder right", base_angle, rho), ("shoulder left", base_angle + np.pi, -rho)):
         for k, (t2, t3) in enumerate(_two_r(r, pz, a2, a3, what, names)):
-            elbow_up = (k == 1) == (r >= 0)  # row 1, s3 ≤ 0: the elbow above the shoulder–wrist line (by row, not by
-            # the sign of s3, which is ±0 on the boundary, where both would get one label)
+            elbow_up = (k == 1) == (shoulder == "shoulder right")  # row 1, s3 ≤ 0: the elbow above the shoulder–wrist
+            # line; by row and shoulder, not by signs of s3 and r, which are ±0 on the boundary and on the z0 axis
             rows.append((t1, t2, t3))
             labels.append(f"{shoulder}, elbow {'up' if elbow_up else 'down'}")
     return np.array(rows), labels

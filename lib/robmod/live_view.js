@@ -97,16 +97,20 @@ function dampedStep(J, e, lambda2) {
 }
 
 /** Newton–Raphson from q to the position p (m = n rows of J): q ← q + J_P⁻¹(q) (p − p_e(q)), as in chapter 03,
- *  Sec. 11, with a damped least-squares step where J_P is singular (a posture on the z0 axis would stay stuck
- *  there); the q with ‖p − p_e‖ ≤ tol, or null after 30 steps (out of reach, or still far). */
+ *  Sec. 11, each step at most 0.5 rad (or m) per joint; where J_P is singular a damped least-squares step, and
+ *  where even that does not move (on the z0 axis, whose ϑ1 column is zero) a nudge of 1e-3 off the singularity.
+ *  The q with ‖p − p_e‖ ≤ tol, or null after 40 steps (out of reach, or still far). */
 export function newton(kinematics, q, p, tol) {
-  for (let step = 0; step <= 30; step++) {
+  for (let step = 0; step <= 40; step++) {
     const kin = kinematics(q), pe = origin(kin.T[kin.T.length - 1]), J = kin.J.slice(0, p.length);
     const e = p.map((v, i) => v - pe[i]);
     if (Math.hypot(...e) <= tol) return q;
-    if (step === 30) return null;
-    const dq = solveLinear(J, e) || dampedStep(J, e, 1e-6 * Math.max(...J.flat().map(Math.abs)) ** 2);
+    if (step === 40) return null;
+    let dq = solveLinear(J, e) || dampedStep(J, e, 1e-6 * Math.max(...J.flat().map(Math.abs)) ** 2);
     if (!dq) return null;
+    const big = Math.max(...dq.map(Math.abs));
+    if (big > 0.5) dq = dq.map((v) => (0.5 * v) / big);
+    else if (big < 1e-12) dq = dq.map(() => 1e-3);
     q = q.map((v, i) => v + dq[i]);
   }
   return null;
@@ -217,8 +221,12 @@ function drawAxes(ctx, cam, scene, named = true) {
     for (const v of ys) mark([ex, v, z], label(v), "#555555", 12 * vx, 12 * vy, 9, "center", "middle");
     for (const v of ticks(cz - h, cz + h)) mark([zx, zy, v], label(v), "#555555", -8, 0, 9, "right", "middle");
     polyline(ctx, cam, [[zx, zy, z], [zx, zy, cz + h]], { color: "#bbbbbb" });
-    mark([cx, ey, z], "x" + unit, "#333333", 28 * ux, 28 * uy, 11, "center", "middle");
-    mark([ex, cy, z], "y" + unit, "#333333", 28 * vx, 28 * vy, 11, "center", "middle");
+    // each axis name just past its ticks' labels, along the edge's normal: the half-extents of both boxes along it
+    const extent = (s, size, nx, ny) => { ctx.font = `${size}px sans-serif`; return 0.5 * (ctx.measureText(s).width * Math.abs(nx) + size * Math.abs(ny)); };
+    const away = (vs, name, nx, ny) => 12 + Math.max(0, ...vs.map((v) => extent(label(v), 9, nx, ny))) + extent(name, 11, nx, ny) + 3;
+    const [dx, dy] = [away(xs, "x" + unit, ux, uy), away(ys, "y" + unit, vx, vy)];
+    mark([cx, ey, z], "x" + unit, "#333333", dx * ux, dx * uy, 11, "center", "middle");
+    mark([ex, cy, z], "y" + unit, "#333333", dy * vx, dy * vy, 11, "center", "middle");
     mark([zx, zy, cz + h], "z" + unit, "#333333", 0, -10, 11, "center");
   }
   ctx.restore();
@@ -531,12 +539,13 @@ function drawPostures(ctx, scene, state, tracked, p) {
       dots(ctx, cam, [z], COLORS.z, COLORS.z, 2.5);
     }
     if (!t.reached) { ctx.fillStyle = "rgba(255, 255, 255, 0.65)"; ctx.fillRect(left, top, panel, panel); }
-    const [x, y] = cam.project(target);  // over the fade: the target the arm does not reach stays plain
-    ctx.strokeStyle = "#000000"; ctx.lineWidth = 2;
+    // over the fade, the target stays plain; one off the panel is drawn grey at its edge
+    const [tx, ty] = cam.project(target), x = Math.min(Math.max(tx, left + 8), left + panel - 8);
+    const y = Math.min(Math.max(ty, top + 22), top + panel - 8);
+    ctx.strokeStyle = x === tx && y === ty ? "#000000" : "#999999"; ctx.lineWidth = 2;
     ctx.beginPath(); ctx.moveTo(x - 5, y - 5); ctx.lineTo(x + 5, y + 5); ctx.moveTo(x - 5, y + 5); ctx.lineTo(x + 5, y - 5); ctx.stroke();
-    ctx.fillStyle = "#222222"; ctx.font = "11px sans-serif"; ctx.textAlign = "center";
-    ctx.fillText(`(${String.fromCharCode(97 + k)}) ${t.label}`, left + panel / 2, top + 13);
-    if (!t.reached) { ctx.fillStyle = "#b00000"; ctx.fillText("not reached (see the message above)", left + panel / 2, top + 28); }
+    ctx.fillStyle = t.reached ? "#222222" : "#b00000"; ctx.font = "11px sans-serif"; ctx.textAlign = "center";
+    ctx.fillText(`(${String.fromCharCode(97 + k)}) ${t.label}${t.reached ? "" : " (not reached)"}`, left + panel / 2, top + 13);
     ctx.restore();
   });
   ctx.textAlign = "start";

@@ -12,8 +12,9 @@ frames per second while a slider is dragged; ``benchmarks/browser_latency.py`` m
 sliders re-run a simulation in the kernel at every move; its report (:class:`robmod.plot.ClikReport`, laid out by
 matplotlib but never drawn there) goes to the browser as lines (:func:`robmod.plot.figure_scene`) and is drawn
 there. The postures of a moved target (``target_sliders``) are solved in closed form by the kernel and followed,
-meanwhile, by Newton's method in the browser. Nothing comes from a CDN: anywidget's front end is installed with the package. Everything works in
-JupyterLab 4 and Notebook 7; in tests the boxes are plain objects (``tool.children``, ``html.value``)::
+meanwhile, by Newton's method in the browser. Nothing comes from a CDN: anywidget's front end is installed with the
+package. Everything works in JupyterLab 4 and Notebook 7; in tests the boxes are plain objects (``tool.children``,
+``html.value``)::
 
     from robmod import robots, widgets
     widgets.arm_sliders(robots.load("anthropomorphic"))
@@ -317,7 +318,7 @@ def target_sliders(arm, solve, p0, z_axes=()):
         raise TypeError(f"z_axes must be a tuple of frame numbers (ints, e.g. (2,)); got {describe(z_axes)}")
     if not all(0 <= i <= arm.n for i in z_axes):
         raise ValueError(f"z_axes must be frame numbers 0 … {arm.n}; got {z_axes}")
-    numbers = w.HTML(layout=w.Layout(min_height="230px"))  # the table, or a message: the view below stays put
+    numbers = w.HTML(layout=w.Layout(min_height="270px"))  # the table and a warning: the view below stays put
     count = max(len(first.labels), 1)
     cols = count if count <= 2 else (2 if count == 4 else 4)
     scene = plot.arm_scene(arm, first.q[0], frames=False, title=f"{arm.title}: the {count} postures for")
@@ -325,7 +326,9 @@ def target_sliders(arm, solve, p0, z_axes=()):
     # about the base; in 3-D a cube of half-width 0.75 reach: its corners fill a panel, and so does the ball of the
     # reach (the arms larger than in the whole workspace's cube); in 2-D the square holds that ball
     scene["center"], scene["half"] = arm.base[:3, 3].tolist(), (1.05 if dim == 2 else 0.75) * reach
-    scene["postures"] = {"cols": cols, "rows": -(-count // cols), "panel": 300 if cols <= 2 else 240,
+    if dim == 3:  # the first view sees the target's vertical plane at 50°: the z axes across it show
+        scene["view"] = [plot.VIEW[0], math.degrees(math.atan2(p0[1] - base[1], p0[0] - base[0])) - 50.0]
+    scene["postures"] = {"cols": cols, "rows": -(-count // cols), "panel": 340 if cols <= 2 else 250,
                          "tol": 1e-9 * reach, "z_axes": list(z_axes), "arrow": 0.25 * reach}
     view = _BrowserView(scene=scene, controls=sliders)
 
@@ -340,8 +343,9 @@ def target_sliders(arm, solve, p0, z_axes=()):
                 numbers.value = f"<span style='color:#b00'>{html.escape(str(err))}</span>"
                 return
         view.postures = {"q": np.asarray(sols.q, dtype=float).tolist(), "labels": [str(x) for x in sols.labels]}
-        numbers.value = _postures_html(sols, arm.joint_names) + "".join(  # each warning once
-            f"<br><span style='color:#a60'>⚠ {html.escape(m)}</span>" for m in dict.fromkeys(str(c.message) for c in caught))
+        once = dict.fromkeys(str(c.message) for c in caught)  # each warning once
+        numbers.value = _postures_html(sols, arm.joint_names) + "".join(
+            f"<br><span style='color:#a60;font-size:90%'>⚠ {html.escape(m)}</span>" for m in once)
 
     return _assemble(sliders, numbers, view, update)
 
@@ -528,4 +532,5 @@ def interactive_output(f, controls):
     return out
 
 
-__all__ = ["arm_sliders", "clik_gains", "interactive_output", "jacobian_explorer", "rotation_explorer", "target_sliders"]
+__all__ = ["arm_sliders", "clik_gains", "interactive_output", "jacobian_explorer", "rotation_explorer",
+           "target_sliders"]
