@@ -336,21 +336,13 @@ function drawEllipses(ctx, cam, scene, kin) {
   return drawn;  // the ellipses' points on the canvas, for the legend's place
 }
 
-/** The ellipses' legend inside the axes, on a white ground, where it covers the fewest of the ellipses' points
- *  (as matplotlib's loc="best"). */
+/** The ellipses' legend inside the axes, one row each (legendLayout, legend), where it covers the fewest of the
+ *  ellipses' points (bestPlace, as matplotlib's loc="best"). */
 function ellipseLegend(ctx, scene, drawn) {
   if (scene.ellipses.length < 2) return;
-  ctx.save(); ctx.font = "11px sans-serif";
-  const w = 86, h = 16 * scene.ellipses.length + 4, [left, top] = bestPlace(drawn, BOX, w, h), x = left + 6, y0 = top + 13;
-  ctx.globalAlpha = 0.8; ctx.fillStyle = "#ffffff"; ctx.strokeStyle = "#cccccc";
-  ctx.fillRect(left, top, w, h); ctx.strokeRect(left, top, w, h);
-  ctx.globalAlpha = 1;
-  scene.ellipses.forEach((e, i) => {
-    const y = y0 + 16 * i;
-    ctx.strokeStyle = e.color; ctx.lineWidth = 2; ctx.beginPath(); ctx.moveTo(x, y - 4); ctx.lineTo(x + 18, y - 4); ctx.stroke();
-    ctx.fillStyle = "#222222"; ctx.fillText(e.name, x + 24, y);
-  });
-  ctx.restore();
+  const layout = legendLayout(ctx, scene.ellipses.map((e) => [e.name, e.color]), 0);  // width 0: a row each
+  const [left, top] = bestPlace(drawn, BOX, layout.width + 6, layout.height + 2);
+  legend(ctx, layout, left + 3, top + 1);
 }
 
 function drawRotation(ctx, cam, scene, kin) {
